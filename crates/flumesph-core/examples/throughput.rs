@@ -1,0 +1,42 @@
+//! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS`.
+use flumesph_core::config::{FilterKind, TurbulenceKind};
+use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
+use flumesph_core::{Solver, SolverConfig};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let threads: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2);
+    let steps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(500);
+    let mut c = SolverConfig::with_dx(0.0015);
+    c.threads = threads;
+    c.turbulence = TurbulenceKind::Smagorinsky;
+    c.density_filter = FilterKind::Mls;
+    c.filter_interval = 30;
+    let theta = 0.004f64.atan();
+    c.gravity = [9.81 * theta.sin(), -9.81 * theta.cos()];
+    let spec = GeometrySpec::Flume { length: 0.2, depth: 0.046 };
+    let mut s = Solver::from_geometry(c, &spec, 2, &InitialVelocity::Uniform { u: 0.28 }).unwrap();
+    for _ in 0..20 {
+        s.step().unwrap();
+    }
+    let t0 = s.times;
+    let start = std::time::Instant::now();
+    for _ in 0..steps {
+        s.step().unwrap();
+    }
+    let el = start.elapsed().as_secs_f64();
+    let n = s.particles.len();
+    println!(
+        "threads {threads} n {n} steps {steps}: {:.3} ms/step, {:.3e} particle-steps/s; forces {:.2}s nb {:.2}s integ {:.2}s filt {:.2}s turb {:.2}s checks {:.2}s; list entries/particle {:.1}, builds {}",
+        1e3 * el / steps as f64,
+        (n * steps) as f64 / el,
+        s.times.forces - t0.forces,
+        s.times.neighbours - t0.neighbours,
+        s.times.integrate - t0.integrate,
+        s.times.filter - t0.filter,
+        s.times.turbulence - t0.turbulence,
+        s.times.checks - t0.checks,
+        s.neighbour_entries() as f64 / n as f64,
+        s.neighbour_builds()
+    );
+}

@@ -1,0 +1,2 @@
+//! Boundary treatments.
+pub mod dynamic;

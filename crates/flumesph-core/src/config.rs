@@ -1,0 +1,281 @@
+//! Solver configuration: every numerical and physical option of the core.
+//!
+//! The Python `Case` validates user input (types, units, bounds) before building this;
+//! `SolverConfig::check` re-checks the invariants the core relies on, so the core is
+//! safe to drive directly from Rust too.
+use serde::{Deserialize, Serialize};
+
+use crate::error::CoreError;
+use crate::Real;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KernelKind {
+    /// Monaghan & Lattanzio (1985) cubic spline, support 2h.
+    CubicSpline,
+    /// Wendland (1995) C2 quintic, support 2h.
+    WendlandC2,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EosKind {
+    /// Tait: P = B[(ρ/ρ₀)^γ − 1], B = c₀²ρ₀/γ.
+    Tait,
+    /// Linearised: P = c₀²(ρ − ρ₀).
+    Linear,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscosityKind {
+    /// Lo & Shao (2002) laminar viscosity with ν₀.
+    Laminar,
+    /// Monaghan (1992) artificial viscosity with α.
+    Artificial,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurbulenceKind {
+    None,
+    /// SPS with ν_t = (C_s Δ)²|S| (Gotoh et al. 2001; Dalrymple & Rogers 2006).
+    Smagorinsky,
+    /// SPS with ν_t = l_m²|S|, l_m from the Nezu & Nakagawa mixing length (paper Eq. 12-13).
+    MixingLength,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FilterKind {
+    None,
+    /// Zeroth-order Shepard re-initialisation.
+    Shepard,
+    /// First-order moving-least-squares re-initialisation (Dilts 1999).
+    Mls,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// SPHysics predictor-corrector (Monaghan 1989): two force evaluations per step.
+    PredictorCorrector,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DepthSource {
+    /// H fixed to `total_depth`.
+    Initial,
+    /// H of the particle's column from the highest fluid particle in its x-bin,
+    /// updated every `depth_update_interval` steps.
+    Column,
+}
+
+/// Mixing-length closure parameters (paper Eq. 12-13).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MixingLengthConfig {
+    pub kappa: Real,
+    pub lambda: Real,
+    /// Height of the zero-velocity level above the flume bed, m (0: the bed).
+    pub datum: Real,
+    /// Total depth H above the datum used when `depth_source = initial`, m.
+    pub total_depth: Real,
+    pub depth_source: DepthSource,
+    pub depth_update_interval: u32,
+}
+
+/// Sphere-bed drag (paper Eq. 14-16).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BedDragConfig {
+    pub enabled: bool,
+    /// D, m.
+    pub sphere_diameter: Real,
+    /// h_d, height of the sphere tops above the flume bed, m.
+    pub roughness_height: Real,
+    /// C_d, dimensionless.
+    pub drag_coefficient: Real,
+    /// b, the unit width of the 2D model, m.
+    pub unit_width: Real,
+    /// Δx used in A_d = 2 l_r Δx; the paper's form uses the particle spacing.
+    /// `resolution_independent` replaces the per-particle strip by the drag per unit
+    /// bed area (see bed/drag.rs).
+    pub resolution_independent: bool,
+}
+
+impl Default for BedDragConfig {
+    fn default() -> Self {
+        BedDragConfig {
+            enabled: false,
+            sphere_diameter: 0.025,
+            roughness_height: 0.01,
+            drag_coefficient: 0.8,
+            unit_width: 1.0,
+            resolution_independent: false,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverConfig {
+    /// Initial particle spacing Δx, m.
+    pub dx: Real,
+    /// Smoothing length h, m.
+    pub h: Real,
+    pub kernel: KernelKind,
+    /// Monaghan (2000) tensile correction (SPHysics applies it with the cubic spline).
+    pub tensile_correction: bool,
+    /// Reference density ρ₀, kg/m³.
+    pub rho0: Real,
+    /// Speed of sound c₀, m/s.
+    pub c0: Real,
+    pub eos: EosKind,
+    /// Tait exponent γ.
+    pub gamma: Real,
+    pub viscosity: ViscosityKind,
+    /// Kinematic viscosity ν₀, m²/s.
+    pub nu: Real,
+    /// Artificial viscosity α.
+    pub artificial_alpha: Real,
+    pub turbulence: TurbulenceKind,
+    /// Smagorinsky constant C_s.
+    pub smagorinsky_cs: Real,
+    /// Isotropic SPS constant C_I.
+    pub sps_ci: Real,
+    /// SPS filter width Δ, m (SPHysics: Δx/√2).
+    pub sps_delta: Real,
+    pub mixing_length: MixingLengthConfig,
+    pub bed_drag: BedDragConfig,
+    /// XSPH ε (0 disables).
+    pub xsph_epsilon: Real,
+    pub density_filter: FilterKind,
+    /// Steps between density filter applications.
+    pub filter_interval: u32,
+    pub integrator: IntegratorKind,
+    pub cfl: Real,
+    /// A step below this Δt is a blow-up, s.
+    pub dt_min: Real,
+    /// Allowed relative density band |ρ/ρ₀ − 1| before the run is declared unstable.
+    pub density_band: Real,
+    /// Gravity vector (g sinθ, −g cosθ), m/s².
+    pub gravity: [Real; 2],
+    /// Extra body acceleration, m/s².
+    pub body_force: [Real; 2],
+    /// Period in x, m (None: not periodic).
+    pub periodic_length: Option<Real>,
+    /// Neighbour-list skin as a fraction of the support radius 2h.
+    pub neighbour_skin: Real,
+    /// Worker threads (0: all cores).
+    pub threads: usize,
+}
+
+impl SolverConfig {
+    /// A configuration with SPHysics-like defaults for spacing `dx`.
+    pub fn with_dx(dx: Real) -> Self {
+        SolverConfig {
+            dx,
+            h: 1.5 * dx,
+            kernel: KernelKind::CubicSpline,
+            tensile_correction: true,
+            rho0: 1000.0,
+            c0: 60.0,
+            eos: EosKind::Tait,
+            gamma: 7.0,
+            viscosity: ViscosityKind::Laminar,
+            nu: 1.0e-6,
+            artificial_alpha: 0.1,
+            turbulence: TurbulenceKind::None,
+            smagorinsky_cs: 0.12,
+            sps_ci: 0.0066,
+            sps_delta: dx / std::f64::consts::SQRT_2,
+            mixing_length: MixingLengthConfig {
+                kappa: 0.41,
+                lambda: 0.09,
+                datum: 0.0,
+                total_depth: 0.046,
+                depth_source: DepthSource::Column,
+                depth_update_interval: 10,
+            },
+            bed_drag: BedDragConfig::default(),
+            xsph_epsilon: 0.0,
+            density_filter: FilterKind::None,
+            filter_interval: 30,
+            integrator: IntegratorKind::PredictorCorrector,
+            cfl: 0.15,
+            dt_min: 1.0e-12,
+            density_band: 0.2,
+            gravity: [0.0, -9.81],
+            body_force: [0.0, 0.0],
+            periodic_length: None,
+            neighbour_skin: 0.1,
+            threads: 0,
+        }
+    }
+
+    /// Kernel support radius 2h, m.
+    pub fn support(&self) -> Real {
+        2.0 * self.h
+    }
+
+    /// Checks the invariants the core relies on.
+    pub fn check(&self) -> Result<(), CoreError> {
+        let positive = [
+            ("numerics.dx", self.dx),
+            ("numerics.h", self.h),
+            ("fluid.density", self.rho0),
+            ("fluid.sound_speed", self.c0),
+            ("numerics.cfl", self.cfl),
+            ("numerics.dt_min", self.dt_min),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(CoreError::config(
+                    name,
+                    format!("must be a positive number, got {value}"),
+                ));
+            }
+        }
+        if self.cfl > 1.0 {
+            return Err(CoreError::config(
+                "numerics.cfl",
+                format!("must be in (0, 1], got {}", self.cfl),
+            ));
+        }
+        if !(self.nu >= 0.0) {
+            return Err(CoreError::config(
+                "fluid.viscosity",
+                format!("must be ≥ 0, got {}", self.nu),
+            ));
+        }
+        if self.filter_interval == 0 {
+            return Err(CoreError::config(
+                "numerics.filter_interval",
+                "must be ≥ 1 step",
+            ));
+        }
+        if !(self.neighbour_skin >= 0.0 && self.neighbour_skin <= 1.0) {
+            return Err(CoreError::config(
+                "numerics.neighbour_skin",
+                "must be in [0, 1]",
+            ));
+        }
+        if let Some(l) = self.periodic_length {
+            if !(l >= 3.0 * self.support() * (1.0 + self.neighbour_skin)) {
+                return Err(CoreError::config(
+                    "domain.length",
+                    format!(
+                        "periodic length {l} m must be at least 3 cells of 2h(1+skin) = {:.3e} m",
+                        self.support() * (1.0 + self.neighbour_skin)
+                    ),
+                ));
+            }
+        }
+        if self.mixing_length.depth_update_interval == 0 {
+            return Err(CoreError::config(
+                "turbulence.depth_update_interval",
+                "must be ≥ 1 step",
+            ));
+        }
+        Ok(())
+    }
+}

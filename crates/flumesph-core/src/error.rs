@@ -1,0 +1,42 @@
+//! Errors of the core. The binding crate maps them to Python exceptions in one place.
+use std::fmt;
+
+use crate::Real;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum CoreError {
+    /// A configuration or geometry value the solver cannot use.
+    InvalidConfig { field: String, message: String },
+    /// The run blew up: which quantity, where and when.
+    Instability {
+        time: Real,
+        step: u64,
+        particle: u64,
+        field: String,
+        value: Real,
+        hint: String,
+    },
+}
+
+impl CoreError {
+    pub fn config(field: &str, message: impl Into<String>) -> Self {
+        CoreError::InvalidConfig {
+            field: field.to_string(),
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for CoreError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CoreError::InvalidConfig { field, message } => write!(f, "{field}: {message}"),
+            CoreError::Instability { time, step, particle, field, value, hint } => write!(
+                f,
+                "instability at t = {time:.6} s (step {step}): particle {particle} has {field} = {value:e}; {hint}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for CoreError {}

@@ -1,0 +1,523 @@
+//! One force evaluation: every pair term of the momentum, continuity and XSPH equations
+//! in a single pass over each particle's neighbour list (the terms themselves live in
+//! their own modules: viscosity/, turbulence/, tensile.rs, xsph.rs, bed/drag.rs).
+//!
+//! dv_a/dt = − Σ_b m_b (P_b/ρ_b² + P_a/ρ_a² [+ R_ab f_ab⁴]) ∇_a W_ab      pressure (+ tensile)
+//!           + Lo & Shao laminar term | − Σ_b m_b Π_ab ∇_a W_ab             viscosity
+//!           + Σ_b m_b (τ_b/ρ_b² + τ_a/ρ_a²) · ∇_a W_ab                      SPS stress
+//!           + g + f_body + f_drag
+//! dρ_a/dt = Σ_b m_b v_ab · ∇_a W_ab
+//! Also per particle: the velocity gradient (for the next SPS stress), ∇·r (free surface),
+//! and max_b |h v_ab·r_ab/(r²+η²)| (time step).
+//!
+//! Gather form: each particle sums over its own list, so every pair is evaluated from
+//! both sides. The pair terms are antisymmetric by construction (same expression with
+//! a ↔ b and r_ab → −r_ab), which is what conserves momentum.
+use rayon::prelude::*;
+
+use crate::config::{KernelKind, SolverConfig, TurbulenceKind, ViscosityKind};
+use crate::eos::Eos;
+use crate::kernel::{CubicSplineShape, Kernel, Shape, WendlandC2Shape};
+use crate::neighbours::{NeighbourList, Periodic};
+use crate::state::{ParticleKind, Particles};
+use crate::{bed, tensile, viscosity, xsph, Real};
+
+/// What the neighbour side of a pair needs, packed so one gather loads it all.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub struct NeighbourData {
+    pub x: Real,
+    pub y: Real,
+    pub u: Real,
+    pub v: Real,
+    pub rho: Real,
+    pub mass: Real,
+    /// P/ρ².
+    pub p_rho2: Real,
+    /// m/ρ.
+    pub vol: Real,
+    /// Tensile coefficient R.
+    pub tensile: Real,
+    /// Sound speed.
+    pub c: Real,
+    /// τ/ρ² components.
+    pub txx: Real,
+    pub txy: Real,
+    pub tyy: Real,
+    pub is_fluid: Real,
+}
+
+/// Rates and diagnostics of one evaluation, per particle.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub struct Rates {
+    pub ax: Real,
+    pub ay: Real,
+    pub drho: Real,
+    /// dr/dt (velocity + XSPH correction).
+    pub vx: Real,
+    pub vy: Real,
+    /// [∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y].
+    pub grad: [Real; 4],
+    /// ∇·r = −Σ_b (m_b/ρ_b) r_ab·∇_a W_ab (2 inside the fluid in 2D).
+    pub div_r: Real,
+    pub mu_max: Real,
+}
+
+/// Fills the packed neighbour data from the state (P already from the EOS).
+pub fn pack(particles: &Particles, eos: &Eos, data: &mut Vec<NeighbourData>) {
+    let n = particles.len();
+    data.resize(n, NeighbourData::default());
+    data.par_iter_mut().enumerate().for_each(|(i, d)| {
+        let rho = particles.rho[i];
+        let inv_rho2 = 1.0 / (rho * rho);
+        let p_rho2 = particles.p[i] * inv_rho2;
+        *d = NeighbourData {
+            x: particles.x[i],
+            y: particles.y[i],
+            u: particles.u[i],
+            v: particles.v[i],
+            rho,
+            mass: particles.mass[i],
+            p_rho2,
+            vol: particles.mass[i] / rho,
+            tensile: tensile::coefficient(p_rho2),
+            c: eos.sound_speed(rho),
+            txx: particles.tau_xx[i] * inv_rho2,
+            txy: particles.tau_xy[i] * inv_rho2,
+            tyy: particles.tau_yy[i] * inv_rho2,
+            is_fluid: if particles.kind[i] == ParticleKind::Fluid {
+                1.0
+            } else {
+                0.0
+            },
+        };
+    });
+}
+
+/// Constant parameters of the pair loop.
+#[derive(Debug, Clone, Copy)]
+pub struct PairParams {
+    pub kernel: Kernel,
+    pub periodic: Periodic,
+    pub support2: Real,
+    pub h: Real,
+    pub eta2: Real,
+    pub nu0: Real,
+    pub laminar: bool,
+    pub artificial_alpha: Real,
+    pub tensile: bool,
+    pub inv_w_dx: Real,
+    pub sps: bool,
+    pub xsph_epsilon: Real,
+    pub gravity: [Real; 2],
+    pub body_force: [Real; 2],
+    pub drag: Option<DragParams>,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct DragParams {
+    pub diameter: Real,
+    pub roughness_height: Real,
+    pub cd: Real,
+    pub length: Real,
+    pub unit_width: Real,
+}
+
+impl PairParams {
+    pub fn new(config: &SolverConfig, kernel: Kernel) -> Self {
+        let drag = config.bed_drag.enabled.then(|| DragParams {
+            diameter: config.bed_drag.sphere_diameter,
+            roughness_height: config.bed_drag.roughness_height,
+            cd: config.bed_drag.drag_coefficient,
+            length: if config.bed_drag.resolution_independent {
+                bed::drag::REFERENCE_DX
+            } else {
+                config.dx
+            },
+            unit_width: config.bed_drag.unit_width,
+        });
+        PairParams {
+            kernel,
+            periodic: Periodic {
+                length: config.periodic_length,
+            },
+            support2: kernel.support() * kernel.support(),
+            h: config.h,
+            eta2: 0.01 * config.h * config.h,
+            nu0: config.nu,
+            laminar: config.viscosity == ViscosityKind::Laminar,
+            artificial_alpha: if config.viscosity == ViscosityKind::Artificial {
+                config.artificial_alpha
+            } else {
+                0.0
+            },
+            tensile: config.tensile_correction,
+            inv_w_dx: 1.0 / kernel.w(config.dx),
+            sps: config.turbulence != TurbulenceKind::None,
+            xsph_epsilon: config.xsph_epsilon,
+            gravity: config.gravity,
+            body_force: config.body_force,
+            drag,
+        }
+    }
+}
+
+/// A fluid particle's pair loop, compiled once per kernel and set of active terms.
+type FluidFn = fn(&PairParams, &NeighbourData, &[u32], &[NeighbourData]) -> Rates;
+
+/// Picks the monomorphised pair loop for the configured terms.
+fn fluid_fn(p: &PairParams) -> FluidFn {
+    macro_rules! pick {
+        ($k:ty) => {
+            match (p.tensile, p.artificial_alpha > 0.0, p.laminar, p.sps) {
+                (false, false, false, false) => fluid_particle::<$k, false, false, false, false>,
+                (false, false, false, true) => fluid_particle::<$k, false, false, false, true>,
+                (false, false, true, false) => fluid_particle::<$k, false, false, true, false>,
+                (false, false, true, true) => fluid_particle::<$k, false, false, true, true>,
+                (false, true, false, false) => fluid_particle::<$k, false, true, false, false>,
+                (false, true, false, true) => fluid_particle::<$k, false, true, false, true>,
+                (false, true, true, false) => fluid_particle::<$k, false, true, true, false>,
+                (false, true, true, true) => fluid_particle::<$k, false, true, true, true>,
+                (true, false, false, false) => fluid_particle::<$k, true, false, false, false>,
+                (true, false, false, true) => fluid_particle::<$k, true, false, false, true>,
+                (true, false, true, false) => fluid_particle::<$k, true, false, true, false>,
+                (true, false, true, true) => fluid_particle::<$k, true, false, true, true>,
+                (true, true, false, false) => fluid_particle::<$k, true, true, false, false>,
+                (true, true, false, true) => fluid_particle::<$k, true, true, false, true>,
+                (true, true, true, false) => fluid_particle::<$k, true, true, true, false>,
+                (true, true, true, true) => fluid_particle::<$k, true, true, true, true>,
+            }
+        };
+    }
+    match p.kernel.kind {
+        KernelKind::CubicSpline => pick!(CubicSplineShape),
+        KernelKind::WendlandC2 => pick!(WendlandC2Shape),
+    }
+}
+
+/// The scalar pair loop (reference for tests and for the blocked loop).
+fn scalar_fn(p: &PairParams) -> FluidFn {
+    macro_rules! pick {
+        ($k:ty) => {
+            match (p.tensile, p.artificial_alpha > 0.0, p.laminar, p.sps) {
+                (false, false, false, false) => fluid_particle_scalar::<$k, false, false, false, false>,
+                (false, false, false, true) => fluid_particle_scalar::<$k, false, false, false, true>,
+                (false, false, true, false) => fluid_particle_scalar::<$k, false, false, true, false>,
+                (false, false, true, true) => fluid_particle_scalar::<$k, false, false, true, true>,
+                (false, true, false, false) => fluid_particle_scalar::<$k, false, true, false, false>,
+                (false, true, false, true) => fluid_particle_scalar::<$k, false, true, false, true>,
+                (false, true, true, false) => fluid_particle_scalar::<$k, false, true, true, false>,
+                (false, true, true, true) => fluid_particle_scalar::<$k, false, true, true, true>,
+                (true, false, false, false) => fluid_particle_scalar::<$k, true, false, false, false>,
+                (true, false, false, true) => fluid_particle_scalar::<$k, true, false, false, true>,
+                (true, false, true, false) => fluid_particle_scalar::<$k, true, false, true, false>,
+                (true, false, true, true) => fluid_particle_scalar::<$k, true, false, true, true>,
+                (true, true, false, false) => fluid_particle_scalar::<$k, true, true, false, false>,
+                (true, true, false, true) => fluid_particle_scalar::<$k, true, true, false, true>,
+                (true, true, true, false) => fluid_particle_scalar::<$k, true, true, true, false>,
+                (true, true, true, true) => fluid_particle_scalar::<$k, true, true, true, true>,
+            }
+        };
+    }
+    match p.kernel.kind {
+        KernelKind::CubicSpline => pick!(CubicSplineShape),
+        KernelKind::WendlandC2 => pick!(WendlandC2Shape),
+    }
+}
+
+/// Evaluates the rates of every particle.
+pub fn evaluate(params: &PairParams, list: &NeighbourList, data: &[NeighbourData], rates: &mut Vec<Rates>) {
+    let n = data.len();
+    rates.resize(n, Rates::default());
+    let chunk = crate::neighbours::CHUNK;
+    let fluid = fluid_fn(params);
+    rates.par_chunks_mut(chunk).zip(list.chunks.par_iter()).for_each(|(out, nchunk)| {
+        for (local, r) in out.iter_mut().enumerate() {
+            let a = nchunk.start + local;
+            let nbrs = nchunk.of(local);
+            *r = if data[a].is_fluid > 0.0 { fluid(params, &data[a], nbrs, data) } else { wall_particle(params, &data[a], nbrs, data) };
+        }
+    });
+}
+
+/// Wall particles need continuity only (they do not move); their lists hold fluid only.
+#[inline(always)]
+fn wall_particle(p: &PairParams, a: &NeighbourData, nbrs: &[u32], data: &[NeighbourData]) -> Rates {
+    let mut drho = 0.0;
+    for &b in nbrs {
+        let nb = &data[b as usize];
+        let dx = p.periodic.dx(a.x, nb.x);
+        let dy = a.y - nb.y;
+        let r2 = dx * dx + dy * dy;
+        if r2 >= p.support2 {
+            continue;
+        }
+        let f = p.kernel.f(r2.sqrt());
+        // v_a = 0 for a wall.
+        drho += nb.mass * (-nb.u * dx - nb.v * dy) * f;
+    }
+    Rates { drho, ..Rates::default() }
+}
+
+#[inline(always)]
+fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+    p: &PairParams,
+    a: &NeighbourData,
+    nbrs: &[u32],
+    data: &[NeighbourData],
+) -> Rates {
+    let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
+    let (mut ax, mut ay, mut drho) = (0.0, 0.0, 0.0);
+    let (mut xs_u, mut xs_v) = (0.0, 0.0);
+    let mut grad = [0.0; 4];
+    let mut div_r = 0.0;
+    let mut mu_max: Real = 0.0;
+    let lam = 4.0 * p.nu0;
+    for &b in nbrs {
+        let nb = &data[b as usize];
+        let dx = p.periodic.dx(a.x, nb.x);
+        let dy = a.y - nb.y;
+        let r2 = dx * dx + dy * dy;
+        if r2 >= p.support2 {
+            continue;
+        }
+        let r = r2.sqrt();
+        let q = r * inv_h;
+        let inv_q = if K::NEEDS_INV_Q { 1.0 / q } else { 0.0 };
+        let (ws, fs) = K::w_f(q, inv_q);
+        let (w, f) = (alpha_w * ws, alpha_f * fs);
+        let du = a.u - nb.u;
+        let dv = a.v - nb.v;
+        let v_dot_r = du * dx + dv * dy;
+        let fdx = f * dx;
+        let fdy = f * dy;
+        let inv_r2eta = 1.0 / (r2 + p.eta2);
+
+        drho += nb.mass * (du * fdx + dv * fdy);
+
+        let mut pterm = a.p_rho2 + nb.p_rho2;
+        if TENSILE {
+            pterm += (a.tensile + nb.tensile) * tensile::factor(w, p.inv_w_dx);
+        }
+        if ARTIFICIAL {
+            pterm += viscosity::monaghan_1992::pi_ab(p.artificial_alpha, p.h, v_dot_r, r2, p.eta2, a.c, nb.c, a.rho, nb.rho);
+        }
+        let mut cx = -pterm;
+        let mut cy = -pterm;
+
+        if LAMINAR {
+            // Lo & Shao (viscosity/lo_shao_2002.rs), with the shared 1/(r²+η²).
+            let lv = lam * r2 * f * inv_r2eta / (a.rho + nb.rho);
+            ax += nb.mass * lv * du;
+            ay += nb.mass * lv * dv;
+        }
+        if SPS {
+            let sxx = a.txx + nb.txx;
+            let sxy = a.txy + nb.txy;
+            let syy = a.tyy + nb.tyy;
+            ax += nb.mass * sxy * fdy;
+            ay += nb.mass * sxy * fdx;
+            cx += sxx;
+            cy += syy;
+        }
+        ax += nb.mass * cx * fdx;
+        ay += nb.mass * cy * fdy;
+
+        // ∂u_i/∂x_j = Σ_b V_b (u_i,b − u_i,a) F r_ab,j, with u_b − u_a = −du.
+        let vdu = nb.vol * du;
+        let vdv = nb.vol * dv;
+        grad[0] -= vdu * fdx;
+        grad[1] -= vdu * fdy;
+        grad[2] -= vdv * fdx;
+        grad[3] -= vdv * fdy;
+        div_r -= nb.vol * r2 * f;
+
+        mu_max = mu_max.max((p.h * v_dot_r * inv_r2eta).abs());
+
+        if p.xsph_epsilon > 0.0 && nb.is_fluid > 0.0 {
+            let wx = xsph::pair_weight(p.xsph_epsilon, nb.mass, a.rho, nb.rho, w);
+            xs_u -= wx * du;
+            xs_v -= wx * dv;
+        }
+    }
+    ax += p.gravity[0] + p.body_force[0];
+    ay += p.gravity[1] + p.body_force[1];
+    if let Some(d) = p.drag {
+        ax += bed::drag::acceleration(a.y, a.u, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
+    }
+    Rates { ax, ay, drho, vx: a.u + xs_u, vy: a.v + xs_v, grad, div_r, mu_max }
+}
+
+
+/// Lanes of the blocked pair loop: neighbours are gathered in blocks of `LANES` into
+/// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic so the
+/// compiler emits vector instructions (AVX-512: one register per field).
+const LANES: usize = 4;
+
+#[derive(Clone, Copy)]
+struct Block {
+    x: [Real; LANES],
+    y: [Real; LANES],
+    u: [Real; LANES],
+    v: [Real; LANES],
+    rho: [Real; LANES],
+    mass: [Real; LANES],
+    p_rho2: [Real; LANES],
+    vol: [Real; LANES],
+    c: [Real; LANES],
+    txx: [Real; LANES],
+    txy: [Real; LANES],
+    tyy: [Real; LANES],
+    fluid: [Real; LANES],
+}
+
+/// Same sums as `fluid_particle_scalar`, in blocks of `LANES` neighbours (the summation
+/// order differs, so results agree with it to rounding, and are still independent of the
+/// thread count).
+#[inline(always)]
+fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+    p: &PairParams,
+    a: &NeighbourData,
+    nbrs: &[u32],
+    data: &[NeighbourData],
+) -> Rates {
+    let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
+    let lam = 4.0 * p.nu0;
+    let z = [0.0; LANES];
+    let (mut ax, mut ay, mut drho) = (z, z, z);
+    let (mut g0, mut g1, mut g2, mut g3) = (z, z, z, z);
+    let (mut div_r, mut mu_max) = (z, z);
+    let (mut xs_u, mut xs_v) = (z, z);
+    let xsph = p.xsph_epsilon > 0.0;
+    let (period, half_period) = match p.periodic.length {
+        Some(l) => (l, 0.5 * l),
+        None => (0.0, Real::INFINITY),
+    };
+    // A massless dummy 1 km above pads the last block: outside the support, adds zero.
+    let dummy = NeighbourData { x: a.x, y: a.y + 1.0e3, rho: a.rho, c: a.c, ..NeighbourData::default() };
+    for chunk in nbrs.chunks(LANES) {
+        let nb: [&NeighbourData; LANES] = std::array::from_fn(|k| if k < chunk.len() { &data[chunk[k] as usize] } else { &dummy });
+        let blk = Block {
+            x: std::array::from_fn(|k| nb[k].x),
+            y: std::array::from_fn(|k| nb[k].y),
+            u: std::array::from_fn(|k| nb[k].u),
+            v: std::array::from_fn(|k| nb[k].v),
+            rho: std::array::from_fn(|k| nb[k].rho),
+            mass: std::array::from_fn(|k| nb[k].mass),
+            p_rho2: std::array::from_fn(|k| nb[k].p_rho2),
+            vol: std::array::from_fn(|k| nb[k].vol),
+            c: if ARTIFICIAL { std::array::from_fn(|k| nb[k].c) } else { z },
+            txx: if SPS { std::array::from_fn(|k| nb[k].txx) } else { z },
+            txy: if SPS { std::array::from_fn(|k| nb[k].txy) } else { z },
+            tyy: if SPS { std::array::from_fn(|k| nb[k].tyy) } else { z },
+            fluid: if xsph { std::array::from_fn(|k| nb[k].is_fluid) } else { z },
+        };
+        for k in 0..LANES {
+            let d0 = a.x - blk.x[k];
+            let dx = if d0 > half_period { d0 - period } else if d0 < -half_period { d0 + period } else { d0 };
+            let dy = a.y - blk.y[k];
+            let r2 = dx * dx + dy * dy;
+            let inside = r2 < p.support2;
+            let r = r2.sqrt();
+            let q = r * inv_h;
+            // One division gives all three reciprocals the pair needs:
+            // 1/q, 1/(r²+η²) and 1/(ρ_a+ρ_b) (the divider is the loop's bottleneck).
+            let qs = if K::NEEDS_INV_Q { q.max(1.0e-6) } else { 1.0 };
+            let r2eta = r2 + p.eta2;
+            let rho_sum = a.rho + blk.rho[k];
+            let inv_all = 1.0 / (qs * r2eta * rho_sum);
+            let inv_q = r2eta * rho_sum * inv_all;
+            let inv_r2eta = qs * rho_sum * inv_all;
+            let inv_rho_sum = qs * r2eta * inv_all;
+            let (ws, fs) = K::w_f(q, inv_q);
+            // Both shapes are exactly zero at and beyond q = 2.
+            let (w, f) = (alpha_w * ws, alpha_f * fs);
+            let mass = blk.mass[k];
+            let du = a.u - blk.u[k];
+            let dv = a.v - blk.v[k];
+            let v_dot_r = du * dx + dv * dy;
+            let fdx = f * dx;
+            let fdy = f * dy;
+
+            drho[k] += mass * (du * fdx + dv * fdy);
+
+            let mut pterm = a.p_rho2 + blk.p_rho2[k];
+            if TENSILE {
+                pterm += (a.tensile + tensile::coefficient(blk.p_rho2[k])) * tensile::factor(w, p.inv_w_dx);
+            }
+            if ARTIFICIAL {
+                let mu = p.h * v_dot_r * inv_r2eta;
+                let pi = -p.artificial_alpha * (a.c + blk.c[k]) * mu * inv_rho_sum;
+                pterm += if v_dot_r < 0.0 { pi } else { 0.0 };
+            }
+            let mut cx = -pterm;
+            let mut cy = -pterm;
+            let (mut ex, mut ey) = (0.0, 0.0);
+            if LAMINAR {
+                let lv = lam * r2 * f * inv_r2eta * inv_rho_sum;
+                ex += lv * du;
+                ey += lv * dv;
+            }
+            if SPS {
+                let sxy = a.txy + blk.txy[k];
+                cx += a.txx + blk.txx[k];
+                cy += a.tyy + blk.tyy[k];
+                ex += sxy * fdy;
+                ey += sxy * fdx;
+            }
+            ax[k] += mass * (cx * fdx + ex);
+            ay[k] += mass * (cy * fdy + ey);
+
+            let vdu = blk.vol[k] * du;
+            let vdv = blk.vol[k] * dv;
+            g0[k] -= vdu * fdx;
+            g1[k] -= vdu * fdy;
+            g2[k] -= vdv * fdx;
+            g3[k] -= vdv * fdy;
+            div_r[k] -= blk.vol[k] * r2 * f;
+            let mu = (p.h * v_dot_r * inv_r2eta).abs();
+            mu_max[k] = mu_max[k].max(if inside { mu } else { 0.0 });
+            if xsph {
+                let wx = xsph::pair_weight(p.xsph_epsilon, mass * blk.fluid[k], a.rho, blk.rho[k], w);
+                xs_u[k] -= wx * du;
+                xs_v[k] -= wx * dv;
+            }
+        }
+    }
+    let sum = |v: [Real; LANES]| v.iter().sum::<Real>();
+    let mut out = Rates {
+        ax: sum(ax) + p.gravity[0] + p.body_force[0],
+        ay: sum(ay) + p.gravity[1] + p.body_force[1],
+        drho: sum(drho),
+        vx: a.u + sum(xs_u),
+        vy: a.v + sum(xs_v),
+        grad: [sum(g0), sum(g1), sum(g2), sum(g3)],
+        div_r: sum(div_r),
+        mu_max: mu_max.iter().cloned().fold(0.0, Real::max),
+    };
+    if let Some(d) = p.drag {
+        out.ax += bed::drag::acceleration(a.y, a.u, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
+    }
+    out
+}
+
+/// Straightforward O(N²) reference of the same sums, for tests of the optimised path.
+pub fn evaluate_reference(params: &PairParams, data: &[NeighbourData]) -> Vec<Rates> {
+    let n = data.len();
+    (0..n)
+        .map(|a| {
+            let nbrs: Vec<u32> = (0..n as u32)
+                .filter(|&b| {
+                    b as usize != a
+                        && !(data[a].is_fluid == 0.0 && data[b as usize].is_fluid == 0.0)
+                })
+                .collect();
+            if data[a].is_fluid > 0.0 {
+                scalar_fn(params)(params, &data[a], &nbrs, data)
+            } else {
+                wall_particle(params, &data[a], &nbrs, data)
+            }
+        })
+        .collect()
+}

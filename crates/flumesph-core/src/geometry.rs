@@ -1,0 +1,346 @@
+//! Initial particle layouts: the periodic flume, the periodic channel and the tank.
+//!
+//! Fluid particles sit at cell centres ((i+½)Δx, (j+½)Δx), so a layer of depth H holds
+//! H/Δx rows and its mass is exactly that of the water it represents. Walls are dynamic
+//! boundary particles laid as in SPHysics 2D: staggered layers Δx/2 apart, each particle
+//! of mass ½ρ₀Δx² (so the wall's number density matches ρ₀). The first layer sits on
+//! the wall line (y = 0 for a bed), further layers outside it.
+//! Start-up density is hydrostatic: P = ρ₀ g cosθ (H − y) through the EOS, mass = ρΔx².
+use std::collections::BTreeSet;
+
+use serde::{Deserialize, Serialize};
+
+use crate::eos::Eos;
+use crate::error::CoreError;
+use crate::state::{ParticleKind, Particles};
+use crate::Real;
+
+/// A rectangle of fluid [x0, x1] × [y0, y1], m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Block {
+    pub x: [Real; 2],
+    pub y: [Real; 2],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum GeometrySpec {
+    /// Periodic in x, a bed of wall particles at y = 0, free surface at y = depth.
+    Flume { length: Real, depth: Real },
+    /// Periodic in x, walls at y = 0 and y = height.
+    Channel { length: Real, height: Real },
+    /// Closed walls at x = 0, x = length and y = 0 up to `height`; fluid blocks inside.
+    Tank {
+        length: Real,
+        height: Real,
+        fluid_blocks: Vec<Block>,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum InitialVelocity {
+    Rest,
+    Uniform {
+        u: Real,
+    },
+    /// u(y) by linear interpolation in a table (constant beyond its ends).
+    Profile {
+        y: Vec<Real>,
+        u: Vec<Real>,
+    },
+}
+
+impl InitialVelocity {
+    pub fn at(&self, y: Real) -> Real {
+        match self {
+            InitialVelocity::Rest => 0.0,
+            InitialVelocity::Uniform { u } => *u,
+            InitialVelocity::Profile { y: ys, u: us } => interpolate(ys, us, y),
+        }
+    }
+}
+
+fn interpolate(xs: &[Real], ys: &[Real], x: Real) -> Real {
+    if xs.is_empty() {
+        return 0.0;
+    }
+    if x <= xs[0] {
+        return ys[0];
+    }
+    for i in 1..xs.len() {
+        if x <= xs[i] {
+            let t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+            return ys[i - 1] + t * (ys[i] - ys[i - 1]);
+        }
+    }
+    ys[ys.len() - 1]
+}
+
+/// Number of whole spacings nearest to `length` (lengths are rounded to a multiple of Δx;
+/// the Python layer reports the rounding to the user).
+fn cells(field: &str, length: Real, dx: Real) -> Result<usize, CoreError> {
+    let n = (length / dx).round();
+    if !(n >= 1.0) {
+        return Err(CoreError::config(
+            field,
+            format!("{length} m is shorter than one particle spacing Δx = {dx} m"),
+        ));
+    }
+    Ok(n as usize)
+}
+
+pub struct Layout {
+    pub particles: Particles,
+    pub periodic_length: Option<Real>,
+    /// Highest fluid level at start, m.
+    pub surface: Real,
+}
+
+/// Builds the particles of `spec` with spacing `dx` and `wall_layers` wall layers.
+pub fn build(
+    spec: &GeometrySpec,
+    dx: Real,
+    wall_layers: usize,
+    eos: &Eos,
+    g_normal: Real,
+    initial: &InitialVelocity,
+) -> Result<Layout, CoreError> {
+    if wall_layers == 0 {
+        return Err(CoreError::config("numerics.wall_layers", "must be ≥ 1"));
+    }
+    let rho0 = eos.rho0;
+    let hydro = |surface: Real, y: Real| eos.density(rho0 * g_normal * (surface - y).max(0.0));
+    let wall_mass = 0.5 * rho0 * dx * dx;
+    let mut p = Particles::default();
+    match spec {
+        GeometrySpec::Flume { length, depth } => {
+            let nx = cells("domain.length", *length, dx)?;
+            let ny = cells("domain.depth", *depth, dx)?;
+            let depth = &(ny as Real * dx);
+            for k in 0..wall_layers {
+                let y = -(k as Real) * 0.5 * dx;
+                let off = if k % 2 == 1 { 0.5 * dx } else { 0.0 };
+                for i in 0..nx {
+                    let rho = hydro(*depth, y);
+                    p.push(
+                        i as Real * dx + off,
+                        y,
+                        0.0,
+                        0.0,
+                        rho.max(rho0),
+                        wall_mass,
+                        ParticleKind::Wall,
+                    );
+                }
+            }
+            for j in 0..ny {
+                let y = (j as Real + 0.5) * dx;
+                let rho = hydro(*depth, y);
+                for i in 0..nx {
+                    p.push(
+                        (i as Real + 0.5) * dx,
+                        y,
+                        initial.at(y),
+                        0.0,
+                        rho,
+                        rho * dx * dx,
+                        ParticleKind::Fluid,
+                    );
+                }
+            }
+            Ok(Layout {
+                particles: p,
+                periodic_length: Some(nx as Real * dx),
+                surface: ny as Real * dx,
+            })
+        }
+        GeometrySpec::Channel { length, height } => {
+            let nx = cells("domain.length", *length, dx)?;
+            let ny = cells("domain.height", *height, dx)?;
+            let height = &(ny as Real * dx);
+            for k in 0..wall_layers {
+                let off = if k % 2 == 1 { 0.5 * dx } else { 0.0 };
+                for (y, surface) in [
+                    (-(k as Real) * 0.5 * dx, *height),
+                    (*height + k as Real * 0.5 * dx, *height),
+                ] {
+                    for i in 0..nx {
+                        let rho = hydro(surface, y).max(rho0);
+                        p.push(
+                            i as Real * dx + off,
+                            y,
+                            0.0,
+                            0.0,
+                            rho,
+                            wall_mass,
+                            ParticleKind::Wall,
+                        );
+                    }
+                }
+            }
+            for j in 0..ny {
+                let y = (j as Real + 0.5) * dx;
+                let rho = hydro(*height, y);
+                for i in 0..nx {
+                    p.push(
+                        (i as Real + 0.5) * dx,
+                        y,
+                        initial.at(y),
+                        0.0,
+                        rho,
+                        rho * dx * dx,
+                        ParticleKind::Fluid,
+                    );
+                }
+            }
+            Ok(Layout {
+                particles: p,
+                periodic_length: Some(nx as Real * dx),
+                surface: ny as Real * dx,
+            })
+        }
+        GeometrySpec::Tank {
+            length,
+            height,
+            fluid_blocks,
+        } => {
+            let nx = cells("domain.length", *length, dx)?;
+            let ny = cells("domain.height", *height, dx)?;
+            let (length, height) = (&(nx as Real * dx), &(ny as Real * dx));
+            if fluid_blocks.is_empty() {
+                return Err(CoreError::config(
+                    "domain.fluid_blocks",
+                    "a tank needs at least one fluid block",
+                ));
+            }
+            let surface = fluid_blocks
+                .iter()
+                .map(|b| b.y[1])
+                .fold(Real::NEG_INFINITY, Real::max);
+            // Walls on a half-spacing lattice; a set removes corner duplicates deterministically.
+            let mut walls: BTreeSet<(i64, i64)> = BTreeSet::new();
+            let (nx2, ny2) = (2 * nx as i64, 2 * ny as i64);
+            for k in 0..wall_layers as i64 {
+                let off = k % 2; // staggered by Δx/2 (one half-unit)
+                                 // bottom: y = −k/2 Δx, x from −k/2 to L + k/2
+                let mut i = -k + off;
+                while i <= nx2 + k {
+                    walls.insert((i, -k));
+                    i += 2;
+                }
+                // sides: x = −k/2 Δx and L + k/2 Δx, y from 0 to height
+                let mut j = off;
+                while j <= ny2 {
+                    walls.insert((-k, j));
+                    walls.insert((nx2 + k, j));
+                    j += 2;
+                }
+            }
+            for (i, j) in walls {
+                let (x, y) = (i as Real * 0.5 * dx, j as Real * 0.5 * dx);
+                p.push(
+                    x,
+                    y,
+                    0.0,
+                    0.0,
+                    hydro(surface, y).max(rho0),
+                    wall_mass,
+                    ParticleKind::Wall,
+                );
+            }
+            for (bi, b) in fluid_blocks.iter().enumerate() {
+                let field = format!("domain.fluid_blocks[{bi}]");
+                if !(b.x[0] >= 0.0
+                    && b.x[1] <= *length + 1e-12
+                    && b.x[0] < b.x[1]
+                    && b.y[0] >= 0.0
+                    && b.y[0] < b.y[1]
+                    && b.y[1] <= *height + 1e-12)
+                {
+                    return Err(CoreError::config(&field, format!("x {:?}, y {:?} must lie inside the tank [0, {length}] × [0, {height}] m", b.x, b.y)));
+                }
+                let i0 = (b.x[0] / dx).round() as usize;
+                let i1 = (b.x[1] / dx).round() as usize;
+                let j0 = (b.y[0] / dx).round() as usize;
+                let j1 = (b.y[1] / dx).round() as usize;
+                for j in j0..j1 {
+                    let y = (j as Real + 0.5) * dx;
+                    let rho = hydro(b.y[1], y);
+                    for i in i0..i1 {
+                        p.push(
+                            (i as Real + 0.5) * dx,
+                            y,
+                            initial.at(y),
+                            0.0,
+                            rho,
+                            rho * dx * dx,
+                            ParticleKind::Fluid,
+                        );
+                    }
+                }
+            }
+            Ok(Layout {
+                particles: p,
+                periodic_length: None,
+                surface,
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::EosKind;
+
+    #[test]
+    fn flume_counts_and_mass() {
+        let eos = Eos::new(EosKind::Tait, 1000.0, 60.0, 7.0);
+        let dx = 0.0015;
+        let l = build(
+            &GeometrySpec::Flume {
+                length: 0.2,
+                depth: 0.045,
+            },
+            dx,
+            2,
+            &eos,
+            9.81,
+            &InitialVelocity::Uniform { u: 0.3 },
+        )
+        .unwrap();
+        let nx = (0.2f64 / dx).round() as usize;
+        assert_eq!(l.particles.n_fluid(), nx * 30);
+        assert_eq!(nx, 133);
+        assert_eq!(l.particles.n_wall(), nx * 2);
+        // Fluid mass = ∫ρ dA within the hydrostatic compression (ρ₀gH/c₀²·ρ₀ per m² is tiny).
+        let m: Real = (0..l.particles.len())
+            .filter(|&i| l.particles.kind[i] == ParticleKind::Fluid)
+            .map(|i| l.particles.mass[i])
+            .sum();
+        let expected = 1000.0 * 133.0 * dx * 0.045;
+        assert!((m - expected).abs() / expected < 1e-3, "{m}");
+    }
+
+    #[test]
+    fn rounds_length_to_whole_spacings() {
+        let eos = Eos::new(EosKind::Tait, 1000.0, 60.0, 7.0);
+        let l = build(
+            &GeometrySpec::Flume {
+                length: 0.2,
+                depth: 0.046,
+            },
+            0.0015,
+            2,
+            &eos,
+            9.81,
+            &InitialVelocity::Rest,
+        )
+        .unwrap();
+        // The paper's channel: 133 columns × (31 fluid + 2 wall rows) = 4389 particles.
+        assert_eq!(l.particles.len(), 4389);
+        assert!((l.periodic_length.unwrap() - 0.1995).abs() < 1e-12);
+        assert!((l.surface - 0.0465).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,2 @@
+//! Time integration.
+pub mod predictor_corrector;

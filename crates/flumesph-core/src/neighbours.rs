@@ -1,0 +1,306 @@
+//! Neighbour search: a uniform cell grid, particles counting-sorted by cell, and a
+//! Verlet list per particle (all neighbours within 2h(1 + skin)) reused until some
+//! particle has moved far enough that a pair could have entered the support unseen.
+//!
+//! Each particle's list is gathered by that particle alone (no pair is written by two
+//! threads), so results do not depend on the thread count. Wall particles list only
+//! fluid neighbours (they need continuity only); fluid particles list everything.
+//! The list is stored in fixed chunks of `CHUNK` particles, each chunk owning its own
+//! buffers, which are reused from one rebuild to the next (no allocation per step
+//! once the buffers have grown).
+use rayon::prelude::*;
+
+use crate::state::{ParticleKind, Particles};
+use crate::Real;
+
+/// Particles per work unit: small enough for work stealing to balance two busy
+/// cores, large enough to amortise scheduling (~70 chunks for the paper's channel).
+pub const CHUNK: usize = 64;
+
+/// x-periodicity helper: minimum-image separation.
+#[derive(Debug, Clone, Copy)]
+pub struct Periodic {
+    pub length: Option<Real>,
+}
+
+impl Periodic {
+    /// Minimum-image dx = x_a − x_b. Valid because the period exceeds twice the support.
+    #[inline(always)]
+    pub fn dx(&self, xa: Real, xb: Real) -> Real {
+        let d = xa - xb;
+        match self.length {
+            Some(l) => {
+                if d > 0.5 * l {
+                    d - l
+                } else if d < -0.5 * l {
+                    d + l
+                } else {
+                    d
+                }
+            }
+            None => d,
+        }
+    }
+
+    #[inline(always)]
+    pub fn wrap(&self, x: Real) -> Real {
+        match self.length {
+            Some(l) => {
+                if x >= l {
+                    x - l
+                } else if x < 0.0 {
+                    x + l
+                } else {
+                    x
+                }
+            }
+            None => x,
+        }
+    }
+}
+
+/// A uniform grid over the particles' bounding box (x periodic if asked).
+#[derive(Debug, Clone, Default)]
+pub struct CellGrid {
+    pub cell_size: Real,
+    pub nx: usize,
+    pub ny: usize,
+    pub x0: Real,
+    pub y0: Real,
+    pub periodic: bool,
+    /// Particles of cell c are sorted[cell_start[c]..cell_start[c+1]].
+    pub cell_start: Vec<u32>,
+}
+
+impl CellGrid {
+    /// Lays a grid with cells at least `radius` wide over the points.
+    pub fn fit(x: &[Real], y: &[Real], radius: Real, periodic_length: Option<Real>) -> Self {
+        let (ymin, ymax) = y
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+        let (ymin, ymax) = if ymin.is_finite() {
+            (ymin, ymax)
+        } else {
+            (0.0, 0.0)
+        };
+        let (x0, nx, cell_size, periodic) = match periodic_length {
+            Some(l) => {
+                let nx = ((l / radius).floor() as usize).max(1);
+                (0.0, nx, l / nx as Real, true)
+            }
+            None => {
+                let (xmin, xmax) = x
+                    .iter()
+                    .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &v| {
+                        (lo.min(v), hi.max(v))
+                    });
+                let (xmin, xmax) = if xmin.is_finite() {
+                    (xmin, xmax)
+                } else {
+                    (0.0, 0.0)
+                };
+                let nx = (((xmax - xmin) / radius).floor() as usize + 1).max(1);
+                (xmin, nx, radius, false)
+            }
+        };
+        // Square cells in y with the same size (≥ radius).
+        let ny = (((ymax - ymin) / cell_size).floor() as usize + 1).max(1);
+        CellGrid {
+            cell_size,
+            nx,
+            ny,
+            x0,
+            y0: ymin,
+            periodic,
+            cell_start: Vec::new(),
+        }
+    }
+
+    #[inline(always)]
+    pub fn cell_xy(&self, x: Real, y: Real) -> (usize, usize) {
+        let cx = ((x - self.x0) / self.cell_size).floor();
+        let cy = ((y - self.y0) / self.cell_size).floor();
+        let cx = if self.periodic {
+            (cx as i64).rem_euclid(self.nx as i64) as usize
+        } else {
+            cx.clamp(0.0, (self.nx - 1) as Real) as usize
+        };
+        (cx, cy.clamp(0.0, (self.ny - 1) as Real) as usize)
+    }
+
+    #[inline(always)]
+    pub fn cell_of(&self, x: Real, y: Real) -> usize {
+        let (cx, cy) = self.cell_xy(x, y);
+        cy * self.nx + cx
+    }
+
+    /// Counting sort of the points by cell: returns the order (stable, so deterministic)
+    /// and fills `cell_start`.
+    pub fn sort(&mut self, x: &[Real], y: &[Real], order: &mut Vec<u32>, cells: &mut Vec<u32>) {
+        let ncell = self.nx * self.ny;
+        cells.clear();
+        cells.extend(
+            x.iter()
+                .zip(y)
+                .map(|(&xi, &yi)| self.cell_of(xi, yi) as u32),
+        );
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        for &c in cells.iter() {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        order.clear();
+        order.resize(x.len(), 0);
+        let mut next: Vec<u32> = self.cell_start[..ncell].to_vec();
+        for (i, &c) in cells.iter().enumerate() {
+            let slot = &mut next[c as usize];
+            order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+    }
+
+    /// Calls `visit(range)` for each of the (up to) 3×3 cells around (cx, cy).
+    #[inline(always)]
+    pub fn for_each_neighbour_cell(
+        &self,
+        cx: usize,
+        cy: usize,
+        mut visit: impl FnMut(std::ops::Range<usize>),
+    ) {
+        let y_lo = cy.saturating_sub(1);
+        let y_hi = (cy + 1).min(self.ny - 1);
+        for ny in y_lo..=y_hi {
+            let row = ny * self.nx;
+            if self.periodic && self.nx >= 3 {
+                for d in [self.nx - 1, 0, 1] {
+                    let c = row + (cx + d) % self.nx;
+                    visit(self.cell_start[c] as usize..self.cell_start[c + 1] as usize);
+                }
+            } else {
+                let x_lo = cx.saturating_sub(1);
+                let x_hi = (cx + 1).min(self.nx - 1);
+                // Cells of a row are contiguous in the sorted order: one range.
+                visit(
+                    self.cell_start[row + x_lo] as usize..self.cell_start[row + x_hi + 1] as usize,
+                );
+            }
+        }
+    }
+}
+
+/// One chunk of the Verlet list: particles `start..start+len`.
+#[derive(Debug, Clone, Default)]
+pub struct NeighbourChunk {
+    pub start: usize,
+    /// Local CSR offsets, len = particles + 1.
+    pub offsets: Vec<u32>,
+    pub neighbours: Vec<u32>,
+}
+
+impl NeighbourChunk {
+    #[inline(always)]
+    pub fn of(&self, local: usize) -> &[u32] {
+        &self.neighbours[self.offsets[local] as usize..self.offsets[local + 1] as usize]
+    }
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct NeighbourList {
+    pub grid: CellGrid,
+    pub chunks: Vec<NeighbourChunk>,
+    /// List radius 2h(1 + skin), m.
+    pub radius: Real,
+    /// Positions when the list was built.
+    pub x_built: Vec<Real>,
+    pub y_built: Vec<Real>,
+    pub builds: u64,
+    order: Vec<u32>,
+    cells: Vec<u32>,
+    scratch: Vec<Real>,
+}
+
+impl NeighbourList {
+    /// Sorts the particles by cell (reordering every field) and rebuilds the lists.
+    pub fn rebuild(
+        &mut self,
+        particles: &mut Particles,
+        support: Real,
+        skin: Real,
+        periodic: Periodic,
+    ) {
+        self.radius = support * (1.0 + skin);
+        self.grid = CellGrid::fit(&particles.x, &particles.y, self.radius, periodic.length);
+        self.grid
+            .sort(&particles.x, &particles.y, &mut self.order, &mut self.cells);
+        particles.permute(&self.order, &mut self.scratch);
+        // cell_start now indexes the permuted arrays directly.
+        let n = particles.len();
+        let nchunks = n.div_ceil(CHUNK);
+        self.chunks.resize_with(nchunks, NeighbourChunk::default);
+        let grid = &self.grid;
+        let r2max = self.radius * self.radius;
+        let (x, y, kind) = (&particles.x, &particles.y, &particles.kind);
+        self.chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(ci, chunk)| {
+                let start = ci * CHUNK;
+                let end = (start + CHUNK).min(n);
+                chunk.start = start;
+                chunk.offsets.clear();
+                chunk.neighbours.clear();
+                chunk.offsets.push(0);
+                for a in start..end {
+                    let (cx, cy) = grid.cell_xy(x[a], y[a]);
+                    let a_is_wall = kind[a] == ParticleKind::Wall;
+                    grid.for_each_neighbour_cell(cx, cy, |range| {
+                        for b in range {
+                            if b == a || (a_is_wall && kind[b] == ParticleKind::Wall) {
+                                continue;
+                            }
+                            let dx = periodic.dx(x[a], x[b]);
+                            let dy = y[a] - y[b];
+                            if dx * dx + dy * dy < r2max {
+                                chunk.neighbours.push(b as u32);
+                            }
+                        }
+                    });
+                    chunk.offsets.push(chunk.neighbours.len() as u32);
+                }
+            });
+        self.x_built.clear();
+        self.x_built.extend_from_slice(&particles.x);
+        self.y_built.clear();
+        self.y_built.extend_from_slice(&particles.y);
+        self.builds += 1;
+    }
+
+    /// Largest displacement since the last build, m.
+    pub fn max_displacement(&self, particles: &Particles, periodic: Periodic) -> Real {
+        if self.x_built.len() != particles.len() {
+            return Real::INFINITY;
+        }
+        particles
+            .x
+            .par_iter()
+            .zip(&particles.y)
+            .zip(self.x_built.par_iter().zip(&self.y_built))
+            .map(|((&x, &y), (&x0, &y0))| {
+                let dx = periodic.dx(x, x0);
+                let dy = y - y0;
+                dx * dx + dy * dy
+            })
+            .reduce(|| 0.0, Real::max)
+            .sqrt()
+    }
+
+    /// Total number of listed (directed) neighbour entries.
+    pub fn entries(&self) -> usize {
+        self.chunks.iter().map(|c| c.neighbours.len()).sum()
+    }
+}

@@ -1,0 +1,88 @@
+//! Point values by Shepard-normalised kernel interpolation (paper Eq. 17-18):
+//! φ(r) = Σ_b φ_b (m_b/ρ_b) W(r − r_b) / Σ_b (m_b/ρ_b) W(r − r_b), over fluid particles,
+//! and the particle divergence ∇·r(r) = −Σ_b (m_b/ρ_b) (r − r_b)·∇W(r − r_b) used to find
+//! the free surface (paper Eq. 22: 2 inside the fluid in 2D, lower where the support is cut).
+use rayon::prelude::*;
+
+use crate::neighbours::CellGrid;
+use crate::solver::Solver;
+use crate::state::ParticleKind;
+use crate::Real;
+
+#[derive(Debug, Clone, Default)]
+pub struct ProbeResult {
+    pub u: Vec<Real>,
+    pub v: Vec<Real>,
+    pub p: Vec<Real>,
+    pub rho: Vec<Real>,
+    /// Total shear stress ρ(ν₀ + ν_t)(∂u/∂y + ∂v/∂x), Pa.
+    pub tau_xy: Vec<Real>,
+    /// Eddy viscosity, m²/s.
+    pub nu_t: Vec<Real>,
+    /// Σ_b (m_b/ρ_b) W: ≈ 1 inside the fluid, 0 far outside (then the fields are NaN).
+    pub shepard: Vec<Real>,
+    pub div_r: Vec<Real>,
+}
+
+pub fn probe(solver: &Solver, xs: &[Real], ys: &[Real]) -> ProbeResult {
+    let p = &solver.particles;
+    let kernel = *solver.kernel();
+    let periodic = solver.periodic();
+    let support = kernel.support();
+    let nu0 = solver.config.nu;
+    let rates = solver.rates();
+    let fluid: Vec<usize> = (0..p.len())
+        .filter(|&i| p.kind[i] == ParticleKind::Fluid)
+        .collect();
+    let fx: Vec<Real> = fluid.iter().map(|&i| p.x[i]).collect();
+    let fy: Vec<Real> = fluid.iter().map(|&i| p.y[i]).collect();
+    let mut grid = CellGrid::fit(&fx, &fy, support, solver.config.periodic_length);
+    let (mut order, mut cells) = (Vec::new(), Vec::new());
+    grid.sort(&fx, &fy, &mut order, &mut cells);
+    let n = xs.len();
+    let values: Vec<[Real; 8]> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let (x, y) = (periodic.wrap(xs[k]), ys[k]);
+            let mut s = [0.0; 8];
+            // Points outside the grid's rows still see the edge rows (clamped cell).
+            let (cx, cy) = grid.cell_xy(x, y);
+            grid.for_each_neighbour_cell(cx, cy, |range| {
+                for slot in range {
+                    let i = fluid[order[slot] as usize];
+                    let dx = periodic.dx(x, p.x[i]);
+                    let dy = y - p.y[i];
+                    let r2 = dx * dx + dy * dy;
+                    if r2 >= support * support {
+                        continue;
+                    }
+                    let (w, f) = kernel.w_f(r2.sqrt());
+                    let vw = p.mass[i] / p.rho[i] * w;
+                    let g = rates.get(i).map(|r| r.grad).unwrap_or([0.0; 4]);
+                    s[0] += vw * p.u[i];
+                    s[1] += vw * p.v[i];
+                    s[2] += vw * p.p[i];
+                    s[3] += vw * p.rho[i];
+                    s[4] += vw * p.rho[i] * (nu0 + p.nu_t[i]) * (g[1] + g[2]);
+                    s[5] += vw * p.nu_t[i];
+                    s[6] += vw;
+                    s[7] -= p.mass[i] / p.rho[i] * r2 * f;
+                }
+            });
+            s
+        })
+        .collect();
+    let mut out = ProbeResult::default();
+    for s in values {
+        let norm = if s[6] > 0.0 { 1.0 / s[6] } else { Real::NAN };
+        out.u.push(s[0] * norm);
+        out.v.push(s[1] * norm);
+        out.p.push(s[2] * norm);
+        out.rho.push(s[3] * norm);
+        out.tau_xy.push(s[4] * norm);
+        out.nu_t.push(s[5] * norm);
+        out.shepard.push(s[6]);
+        out.div_r.push(s[7]);
+    }
+    out
+}

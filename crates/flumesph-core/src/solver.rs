@@ -1,0 +1,611 @@
+//! The `Solver`: particle state + configuration, advanced in time. It never writes files.
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+
+use crate::config::{DepthSource, FilterKind, SolverConfig, TurbulenceKind};
+use crate::eos::Eos;
+use crate::error::CoreError;
+use crate::forces::{self, NeighbourData, PairParams, Rates};
+use crate::geometry::{self, GeometrySpec, InitialVelocity};
+use crate::integrator::predictor_corrector::{self, Saved};
+use crate::kernel::Kernel;
+use crate::neighbours::{NeighbourList, Periodic};
+use crate::state::{ParticleKind, Particles};
+use crate::turbulence::{mixing_length, sps_stress};
+use crate::{filter, timestep, Real};
+
+/// Accumulated wall time per stage, s.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StageTimes {
+    pub neighbours: f64,
+    pub forces: f64,
+    pub turbulence: f64,
+    pub integrate: f64,
+    pub filter: f64,
+    pub checks: f64,
+}
+
+/// Whole-domain quantities for time series, all SI.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Diagnostics {
+    pub time: Real,
+    pub steps: u64,
+    pub dt: Real,
+    pub total_mass: Real,
+    pub fluid_mass: Real,
+    pub kinetic_energy: Real,
+    /// Mean streamwise velocity of the fluid particles (each represents equal volume).
+    pub mean_u: Real,
+    pub max_speed: Real,
+    pub min_rho: Real,
+    pub max_rho: Real,
+    pub n_fluid: usize,
+    pub n_wall: usize,
+}
+
+/// Domain bounds outside which a fluid particle has escaped through a wall.
+#[derive(Debug, Clone, Copy)]
+struct Bounds {
+    x: [Real; 2],
+    y_min: Real,
+}
+
+pub struct Solver {
+    pub config: SolverConfig,
+    pub particles: Particles,
+    pub time: Real,
+    pub steps: u64,
+    pub dt: Real,
+    pub times: StageTimes,
+    pub mls_fallbacks: u64,
+    kernel: Kernel,
+    eos: Eos,
+    params: PairParams,
+    periodic: Periodic,
+    list: NeighbourList,
+    data: Vec<NeighbourData>,
+    rates: Vec<Rates>,
+    saved: Saved,
+    filtered: Vec<Real>,
+    surface_bins: Vec<Real>,
+    bin_width: Real,
+    bounds: Bounds,
+    pool: Arc<rayon::ThreadPool>,
+}
+
+impl Solver {
+    /// Builds the geometry and a solver for it.
+    pub fn from_geometry(
+        mut config: SolverConfig,
+        spec: &GeometrySpec,
+        wall_layers: usize,
+        initial: &InitialVelocity,
+    ) -> Result<Self, CoreError> {
+        let eos = Eos::new(config.eos, config.rho0, config.c0, config.gamma);
+        // g cosθ, the bed-normal component of gravity, sets the hydrostatic start.
+        let g_normal = -config.gravity[1];
+        let layout = geometry::build(spec, config.dx, wall_layers, &eos, g_normal, initial)?;
+        config.periodic_length = layout.periodic_length;
+        Self::new(config, layout.particles)
+    }
+
+    pub fn new(config: SolverConfig, mut particles: Particles) -> Result<Self, CoreError> {
+        config.check()?;
+        let kernel = Kernel::new(config.kernel, config.h);
+        let eos = Eos::new(config.eos, config.rho0, config.c0, config.gamma);
+        let params = PairParams::new(&config, kernel);
+        let periodic = Periodic {
+            length: config.periodic_length,
+        };
+        let threads = if config.threads == 0 {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        } else {
+            config.threads
+        };
+        let pool = Arc::new(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| {
+                    CoreError::config(
+                        "run.threads",
+                        format!("cannot start {threads} threads: {e}"),
+                    )
+                })?,
+        );
+        for i in 0..particles.len() {
+            particles.p[i] = eos.pressure(particles.rho[i]);
+        }
+        let walls_x = (0..particles.len())
+            .filter(|&i| particles.kind[i] == ParticleKind::Wall)
+            .map(|i| particles.x[i]);
+        let (wx0, wx1) = walls_x.fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+        let wy0 = (0..particles.len())
+            .filter(|&i| particles.kind[i] == ParticleKind::Wall)
+            .map(|i| particles.y[i])
+            .fold(Real::INFINITY, Real::min);
+        let margin = 2.0 * config.h;
+        let bounds = Bounds {
+            x: if periodic.length.is_some() || !wx0.is_finite() {
+                [Real::NEG_INFINITY, Real::INFINITY]
+            } else {
+                [wx0 - margin, wx1 + margin]
+            },
+            y_min: if wy0.is_finite() {
+                wy0 - margin
+            } else {
+                Real::NEG_INFINITY
+            },
+        };
+        let bin_width = config.support();
+        let mut solver = Solver {
+            config,
+            particles,
+            time: 0.0,
+            steps: 0,
+            dt: 0.0,
+            times: StageTimes::default(),
+            mls_fallbacks: 0,
+            kernel,
+            eos,
+            params,
+            periodic,
+            list: NeighbourList::default(),
+            data: Vec::new(),
+            rates: Vec::new(),
+            saved: Saved::default(),
+            filtered: Vec::new(),
+            surface_bins: Vec::new(),
+            bin_width,
+            bounds,
+            pool,
+        };
+        let pool = solver.pool.clone();
+        pool.install(|| {
+            solver.rebuild();
+            solver.update_column_surface();
+            solver.evaluate();
+            solver.dt = solver.next_dt();
+        });
+        Ok(solver)
+    }
+
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
+    pub fn kernel(&self) -> &Kernel {
+        &self.kernel
+    }
+
+    pub fn eos(&self) -> &Eos {
+        &self.eos
+    }
+
+    /// Rates of the last force evaluation, in the current particle order.
+    pub fn rates(&self) -> &[Rates] {
+        &self.rates
+    }
+
+    pub fn neighbour_builds(&self) -> u64 {
+        self.list.builds
+    }
+
+    pub fn neighbour_entries(&self) -> usize {
+        self.list.entries()
+    }
+
+    fn rebuild(&mut self) {
+        let t = Instant::now();
+        self.list.rebuild(
+            &mut self.particles,
+            self.config.support(),
+            self.config.neighbour_skin,
+            self.periodic,
+        );
+        self.times.neighbours += t.elapsed().as_secs_f64();
+    }
+
+    /// Rebuilds if a pair might have entered the support during the coming step:
+    /// two particles approach by at most 2(d_max + Δt·v_max) since the last build.
+    fn maybe_rebuild(&mut self) {
+        let t = Instant::now();
+        let d = self.list.max_displacement(&self.particles, self.periodic);
+        let vmax = self
+            .particles
+            .u
+            .par_iter()
+            .zip(&self.particles.v)
+            .map(|(u, v)| (u * u + v * v).sqrt())
+            .reduce(|| 0.0, Real::max);
+        let amax = self
+            .rates
+            .par_iter()
+            .map(|r| (r.ax * r.ax + r.ay * r.ay).sqrt())
+            .reduce(|| 0.0, Real::max);
+        let reach = d + self.dt * vmax + self.dt * self.dt * amax;
+        self.times.neighbours += t.elapsed().as_secs_f64();
+        if 2.0 * reach >= self.config.support() * self.config.neighbour_skin {
+            self.rebuild();
+        }
+    }
+
+    fn update_column_surface(&mut self) {
+        if self.config.turbulence != TurbulenceKind::MixingLength
+            || self.config.mixing_length.depth_source != DepthSource::Column
+        {
+            return;
+        }
+        let (x0, nbins) = match self.periodic.length {
+            Some(l) => (0.0, ((l / self.bin_width).floor() as usize).max(1)),
+            None => {
+                let (a, b) = self
+                    .particles
+                    .x
+                    .iter()
+                    .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &x| {
+                        (a.min(x), b.max(x))
+                    });
+                (a, (((b - a) / self.bin_width).floor() as usize + 1).max(1))
+            }
+        };
+        if let Some(l) = self.periodic.length {
+            self.bin_width = l / nbins as Real;
+        }
+        let fluid: Vec<bool> = self
+            .particles
+            .kind
+            .iter()
+            .map(|k| *k == ParticleKind::Fluid)
+            .collect();
+        mixing_length::column_surface(
+            &self.particles.x,
+            &self.particles.y,
+            &fluid,
+            self.bin_width,
+            x0,
+            nbins,
+            self.periodic.length.is_some(),
+            0.5 * self.config.dx,
+            &mut self.surface_bins,
+        );
+    }
+
+    /// Packs the state, evaluates all rates, then the SPS stress for the next evaluation.
+    fn evaluate(&mut self) {
+        let t = Instant::now();
+        forces::pack(&self.particles, &self.eos, &mut self.data);
+        forces::evaluate(&self.params, &self.list, &self.data, &mut self.rates);
+        self.times.forces += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        self.update_sps_stress();
+        self.times.turbulence += t.elapsed().as_secs_f64();
+    }
+
+    fn update_sps_stress(&mut self) {
+        let model = self.config.turbulence;
+        if model == TurbulenceKind::None {
+            return;
+        }
+        let c = &self.config;
+        let (cs, ci, delta) = (c.smagorinsky_cs, c.sps_ci, c.sps_delta);
+        let ml = c.mixing_length;
+        let (bins, bw, periodic) = (
+            &self.surface_bins,
+            self.bin_width,
+            self.periodic.length.is_some(),
+        );
+        let x0 = if periodic {
+            0.0
+        } else {
+            self.particles
+                .x
+                .iter()
+                .cloned()
+                .fold(Real::INFINITY, Real::min)
+        };
+        let rates = &self.rates;
+        let Particles {
+            x,
+            y,
+            rho,
+            kind,
+            tau_xx,
+            tau_xy,
+            tau_yy,
+            nu_t,
+            ..
+        } = &mut self.particles;
+        tau_xx
+            .par_iter_mut()
+            .zip(tau_xy.par_iter_mut())
+            .zip(tau_yy.par_iter_mut())
+            .zip(nu_t.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (((txx, txy), tyy), nut))| {
+                if kind[i] != ParticleKind::Fluid {
+                    return;
+                }
+                let g = &rates[i].grad;
+                let s = sps_stress::strain_rate_magnitude(g);
+                *nut = match model {
+                    TurbulenceKind::Smagorinsky => sps_stress::smagorinsky_nu_t(cs, delta, s),
+                    TurbulenceKind::MixingLength => {
+                        let depth = match ml.depth_source {
+                            DepthSource::Initial => ml.total_depth,
+                            DepthSource::Column if !bins.is_empty() => {
+                                let b = (((x[i] - x0) / bw).floor().max(0.0) as usize)
+                                    .min(bins.len() - 1);
+                                bins[b] - ml.datum
+                            }
+                            DepthSource::Column => ml.total_depth,
+                        };
+                        mixing_length::nu_t(y[i] - ml.datum, depth, ml.kappa, ml.lambda, s)
+                    }
+                    TurbulenceKind::None => 0.0,
+                };
+                let (a, b, c) = sps_stress::stress(g, rho[i], *nut, ci, delta);
+                *txx = a;
+                *txy = b;
+                *tyy = c;
+            });
+    }
+
+    /// Δt for the next step from the last evaluation.
+    fn next_dt(&self) -> Real {
+        let h = self.config.h;
+        let eos = &self.eos;
+        let bound = (0..self.particles.len())
+            .into_par_iter()
+            .filter(|&i| self.particles.kind[i] == ParticleKind::Fluid)
+            .map(|i| {
+                let r = &self.rates[i];
+                timestep::particle_bound(
+                    h,
+                    r.ax,
+                    r.ay,
+                    eos.sound_speed(self.particles.rho[i]),
+                    r.mu_max,
+                )
+            })
+            .reduce(|| Real::INFINITY, Real::min);
+        let nu_t_max = self
+            .particles
+            .nu_t
+            .par_iter()
+            .cloned()
+            .reduce(|| 0.0, Real::max);
+        let nu = if self.params.laminar {
+            self.config.nu
+        } else {
+            0.0
+        } + nu_t_max;
+        (self.config.cfl * bound).min(timestep::viscous_bound(h, nu))
+    }
+
+    /// One predictor-corrector step.
+    pub fn step(&mut self) -> Result<(), CoreError> {
+        let pool = self.pool.clone();
+        pool.install(|| self.step_inner())
+    }
+
+    fn step_inner(&mut self) -> Result<(), CoreError> {
+        self.maybe_rebuild();
+        let c = &self.config;
+        if c.turbulence == TurbulenceKind::MixingLength
+            && self.steps % c.mixing_length.depth_update_interval as u64 == 0
+        {
+            self.update_column_surface();
+        }
+        let dt = self.dt;
+        let t = Instant::now();
+        self.saved.save(&self.particles);
+        self.times.integrate += t.elapsed().as_secs_f64();
+        // The rates at n are those of the last evaluation when nothing changed since
+        // (positions, velocities, densities at n): true after the previous corrector only
+        // if we evaluate at n here, as SPHysics does.
+        self.evaluate();
+        let t = Instant::now();
+        predictor_corrector::advance(
+            &mut self.particles,
+            &self.saved,
+            &self.rates,
+            0.5 * dt,
+            self.config.rho0,
+            self.periodic,
+        );
+        self.update_pressure();
+        self.times.integrate += t.elapsed().as_secs_f64();
+        self.evaluate();
+        let t = Instant::now();
+        predictor_corrector::advance(
+            &mut self.particles,
+            &self.saved,
+            &self.rates,
+            dt,
+            self.config.rho0,
+            self.periodic,
+        );
+        self.times.integrate += t.elapsed().as_secs_f64();
+        self.steps += 1;
+        self.time += dt;
+        if self.config.density_filter != FilterKind::None
+            && self.steps % self.config.filter_interval as u64 == 0
+        {
+            self.apply_filter();
+        }
+        let t = Instant::now();
+        self.update_pressure();
+        self.times.integrate += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        self.check_state()?;
+        self.dt = self.next_dt();
+        self.times.checks += t.elapsed().as_secs_f64();
+        if !(self.dt >= self.config.dt_min) {
+            return Err(CoreError::Instability {
+                time: self.time,
+                step: self.steps,
+                particle: 0,
+                field: "dt".into(),
+                value: self.dt,
+                hint: format!("the time step fell below numerics.dt_min = {:e} s; lower numerics.cfl or raise fluid.sound_speed", self.config.dt_min),
+            });
+        }
+        Ok(())
+    }
+
+    fn update_pressure(&mut self) {
+        let eos = self.eos;
+        self.particles
+            .p
+            .par_iter_mut()
+            .zip(&self.particles.rho)
+            .for_each(|(p, &rho)| *p = eos.pressure(rho));
+    }
+
+    fn apply_filter(&mut self) {
+        let t = Instant::now();
+        forces::pack(&self.particles, &self.eos, &mut self.data);
+        let fallbacks = filter::apply(
+            self.config.density_filter,
+            &self.params,
+            &self.list,
+            &self.data,
+            &mut self.filtered,
+        );
+        self.mls_fallbacks += fallbacks as u64;
+        for (i, rho) in self.particles.rho.iter_mut().enumerate() {
+            if self.particles.kind[i] == ParticleKind::Fluid {
+                *rho = self.filtered[i];
+            }
+        }
+        self.times.filter += t.elapsed().as_secs_f64();
+    }
+
+    /// Blow-up detection: non-finite values, density out of band, escape through a wall.
+    fn check_state(&self) -> Result<(), CoreError> {
+        let p = &self.particles;
+        let rho0 = self.config.rho0;
+        let band = self.config.density_band;
+        let b = self.bounds;
+        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+            let finite = p.x[i].is_finite()
+                && p.y[i].is_finite()
+                && p.u[i].is_finite()
+                && p.v[i].is_finite()
+                && p.rho[i].is_finite();
+            !finite
+                || (p.rho[i] / rho0 - 1.0).abs() > band
+                || (p.kind[i] == ParticleKind::Fluid
+                    && (p.y[i] < b.y_min || p.x[i] < b.x[0] || p.x[i] > b.x[1]))
+        });
+        if let Some(i) = bad {
+            let (field, value, hint) = if !p.u[i].is_finite() || !p.v[i].is_finite() {
+                (
+                    "velocity",
+                    if p.u[i].is_finite() { p.v[i] } else { p.u[i] },
+                    "raise fluid.sound_speed or lower numerics.cfl",
+                )
+            } else if !p.x[i].is_finite() || !p.y[i].is_finite() {
+                (
+                    "position",
+                    if p.x[i].is_finite() { p.y[i] } else { p.x[i] },
+                    "raise fluid.sound_speed or lower numerics.cfl",
+                )
+            } else if !p.rho[i].is_finite() || (p.rho[i] / rho0 - 1.0).abs() > band {
+                (
+                    "density",
+                    p.rho[i],
+                    "raise fluid.sound_speed, lower numerics.cfl, or widen numerics.density_band",
+                )
+            } else {
+                (
+                    "position (left the domain through a wall)",
+                    if p.y[i] < b.y_min { p.y[i] } else { p.x[i] },
+                    "lower numerics.cfl, raise fluid.sound_speed, or add numerics.wall_layers",
+                )
+            };
+            return Err(CoreError::Instability {
+                time: self.time,
+                step: self.steps,
+                particle: p.id[i] as u64,
+                field: field.into(),
+                value,
+                hint: hint.into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Steps until `time ≥ t_target` (the last step is not shortened, so the final time
+    /// may exceed the target by less than one Δt) or until `wall_budget` has passed.
+    /// Returns true when the target was reached.
+    pub fn advance_to(
+        &mut self,
+        t_target: Real,
+        wall_budget: Option<Duration>,
+    ) -> Result<bool, CoreError> {
+        let start = Instant::now();
+        let pool = self.pool.clone();
+        pool.install(|| {
+            while self.time < t_target {
+                self.step_inner()?;
+                if let Some(budget) = wall_budget {
+                    if start.elapsed() >= budget && self.time < t_target {
+                        return Ok(false);
+                    }
+                }
+            }
+            Ok(true)
+        })
+    }
+
+    pub fn diagnostics(&self) -> Diagnostics {
+        let p = &self.particles;
+        let mut d = Diagnostics {
+            time: self.time,
+            steps: self.steps,
+            dt: self.dt,
+            min_rho: Real::INFINITY,
+            max_rho: Real::NEG_INFINITY,
+            ..Default::default()
+        };
+        let mut sum_u = 0.0;
+        for i in 0..p.len() {
+            d.total_mass += p.mass[i];
+            d.min_rho = d.min_rho.min(p.rho[i]);
+            d.max_rho = d.max_rho.max(p.rho[i]);
+            if p.kind[i] == ParticleKind::Fluid {
+                let s2 = p.u[i] * p.u[i] + p.v[i] * p.v[i];
+                d.fluid_mass += p.mass[i];
+                d.kinetic_energy += 0.5 * p.mass[i] * s2;
+                d.max_speed = d.max_speed.max(s2.sqrt());
+                sum_u += p.u[i];
+                d.n_fluid += 1;
+            } else {
+                d.n_wall += 1;
+            }
+        }
+        d.mean_u = if d.n_fluid > 0 {
+            sum_u / d.n_fluid as Real
+        } else {
+            0.0
+        };
+        d
+    }
+
+    /// Shepard-interpolated fields at points (see probe.rs).
+    pub fn probe(&self, xs: &[Real], ys: &[Real]) -> crate::probe::ProbeResult {
+        self.pool.install(|| crate::probe::probe(self, xs, ys))
+    }
+
+    pub(crate) fn periodic(&self) -> Periodic {
+        self.periodic
+    }
+}

@@ -1,0 +1,251 @@
+//! Properties of the assembled solver: zero force on a uniform lattice, momentum
+//! conservation, exact mass conservation, thread-count independence, and the optimised
+//! neighbour-list evaluation against an O(N²) reference.
+use flumesph_core::config::{FilterKind, KernelKind, TurbulenceKind, ViscosityKind};
+use flumesph_core::forces::{self, PairParams};
+use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
+use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
+
+/// Deterministic pseudo-random numbers in [0, 1) (64-bit LCG, Knuth's constants).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> Real {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as Real / (1u64 << 53) as Real
+    }
+}
+
+/// A patch of fluid on a jittered lattice with random velocities and densities.
+fn random_patch(nx: usize, ny: usize, dx: Real, seed: u64) -> Particles {
+    let mut rng = Lcg(seed);
+    let mut p = Particles::default();
+    for j in 0..ny {
+        for i in 0..nx {
+            let x = (i as Real + 0.5 + 0.2 * (rng.next() - 0.5)) * dx;
+            let y = (j as Real + 0.5 + 0.2 * (rng.next() - 0.5)) * dx;
+            let rho = 1000.0 * (1.0 + 0.01 * (rng.next() - 0.5));
+            p.push(
+                x,
+                y,
+                0.1 * (rng.next() - 0.5),
+                0.1 * (rng.next() - 0.5),
+                rho,
+                rho * dx * dx,
+                ParticleKind::Fluid,
+            );
+        }
+    }
+    p
+}
+
+fn config_all_terms(dx: Real, kernel: KernelKind) -> SolverConfig {
+    let mut c = SolverConfig::with_dx(dx);
+    c.kernel = kernel;
+    c.gravity = [0.0, 0.0];
+    c.turbulence = TurbulenceKind::Smagorinsky;
+    c.smagorinsky_cs = 2.0;
+    c.xsph_epsilon = 0.0;
+    c.density_band = 0.5;
+    c.threads = 1;
+    c
+}
+
+#[test]
+fn uniform_pressure_lattice_has_zero_net_force() {
+    // A lattice at uniform density ρ = 1005 kg/m³ (P ≈ 1.8 kPa), no gravity: every interior
+    // neighbourhood is symmetric, so Σ_b m_b (P_a/ρ_a² + P_b/ρ_b² + R f⁴) ∇_a W_ab = 0 to
+    // rounding. Scale: the acceleration the same pressure would give one-sided, P/(ρΔx).
+    for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+        let dx = 1.0e-3;
+        let mut c = SolverConfig::with_dx(dx);
+        c.kernel = kind;
+        c.gravity = [0.0, 0.0];
+        c.threads = 1;
+        let mut p = Particles::default();
+        for j in 0..20 {
+            for i in 0..20 {
+                p.push(
+                    (i as Real + 0.5) * dx,
+                    (j as Real + 0.5) * dx,
+                    0.0,
+                    0.0,
+                    1005.0,
+                    1005.0 * dx * dx,
+                    ParticleKind::Fluid,
+                );
+            }
+        }
+        let s = Solver::new(c, p).unwrap();
+        let (rates, p) = (s.rates(), &s.particles);
+        let pressure = s.eos().pressure(1005.0);
+        let scale = pressure / 1005.0 / dx; // a one-sided pressure gradient, m/s²
+        let mut worst: Real = 0.0;
+        for i in 0..p.len() {
+            let (x, y) = (p.x[i], p.y[i]);
+            if x > 0.006 && x < 0.014 && y > 0.006 && y < 0.014 {
+                worst = worst.max(rates[i].ax.abs()).max(rates[i].ay.abs());
+            }
+        }
+        assert!(
+            worst < 1e-10 * scale,
+            "{kind:?}: |a| = {worst} vs scale {scale}"
+        );
+        assert!(p.p[0] > 1000.0);
+    }
+}
+
+#[test]
+fn momentum_is_conserved_by_the_pair_terms() {
+    // Free fluid patch, no gravity, no walls: Σ_a m_a dv_a/dt = 0 because every pair term
+    // is antisymmetric. Tolerance: rounding of ~N·k terms of magnitude max|m a|.
+    for kernel in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+        for viscosity in [ViscosityKind::Laminar, ViscosityKind::Artificial] {
+            let dx = 1.0e-3;
+            let mut c = config_all_terms(dx, kernel);
+            c.viscosity = viscosity;
+            let mut s = Solver::new(c, random_patch(20, 15, dx, 7)).unwrap();
+            for _ in 0..3 {
+                s.step().unwrap(); // so that the lagged SPS stress is non-zero
+            }
+            let (rates, p) = (s.rates(), &s.particles);
+            let (mut fx, mut fy, mut fmax) = (0.0, 0.0, 0.0 as Real);
+            for i in 0..p.len() {
+                fx += p.mass[i] * rates[i].ax;
+                fy += p.mass[i] * rates[i].ay;
+                fmax = fmax
+                    .max((p.mass[i] * rates[i].ax).abs())
+                    .max((p.mass[i] * rates[i].ay).abs());
+            }
+            let tol = 1e-12 * fmax * p.len() as Real;
+            assert!(
+                fx.abs() < tol && fy.abs() < tol,
+                "{kernel:?} {viscosity:?}: Σ m a = ({fx:e}, {fy:e}), max {fmax:e}"
+            );
+            assert!(p.tau_xy.iter().any(|t| *t != 0.0));
+        }
+    }
+}
+
+#[test]
+fn mass_is_exactly_constant() {
+    let dx = 1.0e-3;
+    let mut c = config_all_terms(dx, KernelKind::CubicSpline);
+    c.density_filter = FilterKind::Mls;
+    c.filter_interval = 5;
+    c.gravity = [0.0, -9.81];
+    let spec = GeometrySpec::Tank {
+        length: 0.03,
+        height: 0.03,
+        fluid_blocks: vec![flumesph_core::geometry::Block {
+            x: [0.0, 0.015],
+            y: [0.0, 0.02],
+        }],
+    };
+    let mut s = Solver::from_geometry(c, &spec, 2, &InitialVelocity::Rest).unwrap();
+    let before = s.particles.mass.clone();
+    let ids = s.particles.id.clone();
+    let total: Real = before.iter().sum();
+    for _ in 0..50 {
+        s.step().unwrap();
+    }
+    // Masses never change; particles are reordered, so compare by id.
+    let mut by_id = vec![0.0; before.len()];
+    for (k, &id) in s.particles.id.iter().enumerate() {
+        by_id[id as usize] = s.particles.mass[k];
+    }
+    let mut orig = vec![0.0; before.len()];
+    for (k, &id) in ids.iter().enumerate() {
+        orig[id as usize] = before[k];
+    }
+    assert_eq!(by_id, orig);
+    let diag = s.diagnostics();
+    assert!((diag.total_mass - total).abs() <= 1e-12 * total);
+    assert_eq!(diag.n_fluid + diag.n_wall, before.len());
+}
+
+fn run_with_threads(threads: usize) -> Particles {
+    let dx = 1.0e-3;
+    let mut c = config_all_terms(dx, KernelKind::CubicSpline);
+    c.threads = threads;
+    c.density_filter = FilterKind::Mls;
+    c.filter_interval = 4;
+    c.gravity = [0.05, -9.81];
+    c.xsph_epsilon = 0.3;
+    let spec = GeometrySpec::Flume {
+        length: 0.04,
+        depth: 0.015,
+    };
+    let mut s = Solver::from_geometry(c, &spec, 2, &InitialVelocity::Uniform { u: 0.1 }).unwrap();
+    for _ in 0..40 {
+        s.step().unwrap();
+    }
+    s.particles.clone()
+}
+
+#[test]
+fn serial_and_parallel_give_the_same_bits() {
+    // Every particle's sums are gathered by one thread in list order, so the thread
+    // count cannot change the result: demand bit equality.
+    let a = run_with_threads(1);
+    let b = run_with_threads(2);
+    let c = run_with_threads(3);
+    for other in [&b, &c] {
+        assert_eq!(a.x, other.x);
+        assert_eq!(a.u, other.u);
+        assert_eq!(a.v, other.v);
+        assert_eq!(a.rho, other.rho);
+        assert_eq!(a.id, other.id);
+    }
+}
+
+#[test]
+fn neighbour_list_matches_all_pairs_reference() {
+    // The Verlet-list evaluation against the O(N²) sum over every particle: the same
+    // terms, so only summation order differs: agree to 1e-12 relative.
+    let dx = 1.0e-3;
+    let c = config_all_terms(dx, KernelKind::WendlandC2);
+    let mut s = Solver::new(c.clone(), random_patch(12, 10, dx, 3)).unwrap();
+    for _ in 0..5 {
+        s.step().unwrap();
+    }
+    let params = PairParams::new(&s.config, *s.kernel());
+    let mut data = Vec::new();
+    forces::pack(&s.particles, s.eos(), &mut data);
+    let reference = forces::evaluate_reference(&params, &data);
+    // Re-evaluate through the solver's own path on the same state.
+    let mut list = flumesph_core::neighbours::NeighbourList::default();
+    let mut p = s.particles.clone();
+    list.rebuild(
+        &mut p,
+        c.support(),
+        c.neighbour_skin,
+        flumesph_core::neighbours::Periodic { length: None },
+    );
+    // rebuild may reorder: compare by id.
+    let mut data2 = Vec::new();
+    forces::pack(&p, s.eos(), &mut data2);
+    let mut rates = Vec::new();
+    forces::evaluate(&params, &list, &data2, &mut rates);
+    let pos: std::collections::BTreeMap<u32, usize> = s
+        .particles
+        .id
+        .iter()
+        .enumerate()
+        .map(|(k, &id)| (id, k))
+        .collect();
+    for (k, &id) in p.id.iter().enumerate() {
+        let r = &reference[pos[&id]];
+        let q = &rates[k];
+        for (a, b) in [
+            (r.ax, q.ax),
+            (r.ay, q.ay),
+            (r.drho, q.drho),
+            (r.grad[1], q.grad[1]),
+        ] {
+            assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "{a} vs {b}");
+        }
+    }
+}
