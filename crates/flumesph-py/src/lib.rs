@@ -1,14 +1,200 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
+//! PyO3 bindings of flumesph-core: conversion, error mapping, releasing the GIL around
+//! long calls, and Ctrl-C. No physics here.
+use std::time::Duration;
+
+use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
+use flumesph_core::{CoreError, ParticleKind, Solver as CoreSolver, SolverConfig};
+use numpy::{IntoPyArray, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// How long the solver runs without the GIL before Python gets a chance to see Ctrl-C.
+const SIGNAL_CHECK: Duration = Duration::from_millis(100);
+
+/// The one place where core errors become Python exceptions (classes in flumesph.errors).
+fn to_py(py: Python<'_>, err: CoreError) -> PyErr {
+    let errors = match py.import("flumesph.errors") {
+        Ok(m) => m,
+        Err(e) => return e,
+    };
+    let built = match &err {
+        CoreError::InvalidConfig { field, message } => errors.getattr("CaseError").and_then(|cls| cls.call1((format!("{field}: {message}"),))),
+        CoreError::Instability { time, step, particle, field, value, hint } => errors
+            .getattr("InstabilityError")
+            .and_then(|cls| cls.call1((err.to_string(), *time, *step, *particle, field.as_str(), *value, hint.as_str()))),
+    };
+    match built {
+        Ok(exc) => PyErr::from_value(exc),
+        Err(e) => e,
+    }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+fn parse<T: serde::de::DeserializeOwned>(what: &str, json: &str) -> PyResult<T> {
+    serde_json::from_str(json).map_err(|e| PyValueError::new_err(format!("invalid {what} JSON for the core: {e}")))
+}
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
+/// A running SPH simulation (the core `Solver`). Built by flumesph.Simulation.
+#[pyclass(module = "flumesph._core")]
+struct Solver {
+    inner: CoreSolver,
+}
+
+#[pymethods]
+impl Solver {
+    #[new]
+    fn new(py: Python<'_>, config_json: &str, geometry_json: &str, wall_layers: usize, initial_json: &str) -> PyResult<Self> {
+        let config: SolverConfig = parse("config", config_json)?;
+        let geometry: GeometrySpec = parse("geometry", geometry_json)?;
+        let initial: InitialVelocity = parse("initial velocity", initial_json)?;
+        let inner = py.detach(|| CoreSolver::from_geometry(config, &geometry, wall_layers, &initial)).map_err(|e| to_py(py, e))?;
+        Ok(Solver { inner })
     }
+
+    /// Steps until time ≥ t (s), releasing the GIL; Ctrl-C raises KeyboardInterrupt
+    /// between steps, leaving the state consistent.
+    fn advance_to(&mut self, py: Python<'_>, t: f64) -> PyResult<()> {
+        loop {
+            let inner = &mut self.inner;
+            let reached = py.detach(|| inner.advance_to(t, Some(SIGNAL_CHECK))).map_err(|e| to_py(py, e))?;
+            py.check_signals()?;
+            if reached {
+                return Ok(());
+            }
+        }
+    }
+
+    /// Takes n steps.
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        let mut done = 0;
+        while done < n {
+            let batch = (n - done).min(200);
+            let inner = &mut self.inner;
+            py.detach(|| (0..batch).try_for_each(|_| inner.step())).map_err(|e| to_py(py, e))?;
+            done += batch;
+            py.check_signals()?;
+        }
+        Ok(())
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time
+    }
+
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.inner.steps
+    }
+
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.inner.dt
+    }
+
+    #[getter]
+    fn threads(&self) -> usize {
+        self.inner.threads()
+    }
+
+    #[getter]
+    fn n_fluid(&self) -> usize {
+        self.inner.particles.n_fluid()
+    }
+
+    #[getter]
+    fn n_wall(&self) -> usize {
+        self.inner.particles.n_wall()
+    }
+
+    #[getter]
+    fn periodic_length(&self) -> Option<f64> {
+        self.inner.config.periodic_length
+    }
+
+    #[getter]
+    fn mls_fallbacks(&self) -> u64 {
+        self.inner.mls_fallbacks
+    }
+
+    /// Copies of the particle arrays (SI units), in the solver's current order; `id` is
+    /// each particle's index at start-up.
+    fn particles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = &self.inner.particles;
+        let rates = self.inner.rates();
+        let d = PyDict::new(py);
+        d.set_item("x", p.x.clone().into_pyarray(py))?;
+        d.set_item("y", p.y.clone().into_pyarray(py))?;
+        d.set_item("u", p.u.clone().into_pyarray(py))?;
+        d.set_item("v", p.v.clone().into_pyarray(py))?;
+        d.set_item("rho", p.rho.clone().into_pyarray(py))?;
+        d.set_item("p", p.p.clone().into_pyarray(py))?;
+        d.set_item("mass", p.mass.clone().into_pyarray(py))?;
+        d.set_item("is_wall", p.kind.iter().map(|k| *k == ParticleKind::Wall).collect::<Vec<bool>>().into_pyarray(py))?;
+        d.set_item("id", p.id.clone().into_pyarray(py))?;
+        d.set_item("nu_t", p.nu_t.clone().into_pyarray(py))?;
+        d.set_item("tau_xy", p.tau_xy.clone().into_pyarray(py))?;
+        d.set_item("div_r", rates.iter().map(|r| r.div_r).collect::<Vec<f64>>().into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// Shepard-interpolated u, v, p, rho, tau_xy (total), nu_t, and ∇·r at points.
+    fn probe<'py>(&self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>, y: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyDict>> {
+        let (xs, ys) = (x.as_slice()?.to_vec(), y.as_slice()?.to_vec());
+        if xs.len() != ys.len() {
+            return Err(PyValueError::new_err(format!("probe: x has {} points but y has {}", xs.len(), ys.len())));
+        }
+        let inner = &self.inner;
+        let r = py.detach(|| inner.probe(&xs, &ys));
+        let d = PyDict::new(py);
+        d.set_item("u", r.u.into_pyarray(py))?;
+        d.set_item("v", r.v.into_pyarray(py))?;
+        d.set_item("p", r.p.into_pyarray(py))?;
+        d.set_item("rho", r.rho.into_pyarray(py))?;
+        d.set_item("tau_xy", r.tau_xy.into_pyarray(py))?;
+        d.set_item("nu_t", r.nu_t.into_pyarray(py))?;
+        d.set_item("shepard", r.shepard.into_pyarray(py))?;
+        d.set_item("div_r", r.div_r.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// Whole-domain quantities (SI units).
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let g = self.inner.diagnostics();
+        let d = PyDict::new(py);
+        d.set_item("time_s", g.time)?;
+        d.set_item("steps", g.steps)?;
+        d.set_item("dt_s", g.dt)?;
+        d.set_item("total_mass_kg", g.total_mass)?;
+        d.set_item("fluid_mass_kg", g.fluid_mass)?;
+        d.set_item("kinetic_energy_j", g.kinetic_energy)?;
+        d.set_item("mean_u_ms", g.mean_u)?;
+        d.set_item("max_speed_ms", g.max_speed)?;
+        d.set_item("min_rho_kgm3", g.min_rho)?;
+        d.set_item("max_rho_kgm3", g.max_rho)?;
+        d.set_item("n_fluid", g.n_fluid)?;
+        d.set_item("n_wall", g.n_wall)?;
+        Ok(d)
+    }
+
+    /// Accumulated wall time per solver stage, s.
+    fn stage_times<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = self.inner.times;
+        let d = PyDict::new(py);
+        d.set_item("neighbours", t.neighbours)?;
+        d.set_item("forces", t.forces)?;
+        d.set_item("turbulence", t.turbulence)?;
+        d.set_item("integrate", t.integrate)?;
+        d.set_item("filter", t.filter)?;
+        d.set_item("checks", t.checks)?;
+        d.set_item("neighbour_builds", self.inner.neighbour_builds())?;
+        Ok(d)
+    }
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Solver>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
 }

@@ -1,0 +1,302 @@
+"""The `Case`: a fully validated description of one simulation.
+
+A case is built from defaults (schema.py), a preset or TOML file, and overrides. Every
+field is checked before anything runs: a bad value raises `CaseError` naming the field,
+the value and what is allowed; an unknown key is rejected with the closest valid name.
+"""
+from __future__ import annotations
+
+import copy
+import difflib
+import math
+import tomllib
+from pathlib import Path
+from typing import Any, Mapping
+
+import tomli_w
+
+from .errors import CaseError
+from .schema import BY_KEY, FIELDS, SECTIONS, Field
+
+
+def _flatten(data: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    flat: dict[str, Any] = {}
+    for k, v in data.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, Mapping) and key in SECTIONS:
+            flat.update(_flatten(v, key + "."))
+        else:
+            flat[key] = v
+    return flat
+
+
+def _nest(flat: Mapping[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, v in flat.items():
+        parts = key.split(".")
+        d = out
+        for p in parts[:-1]:
+            d = d.setdefault(p, {})
+        d[parts[-1]] = v
+    return out
+
+
+def _suggest(key: str) -> str:
+    names = [f.key for f in FIELDS] + list(SECTIONS)
+    close = difflib.get_close_matches(key, names, n=1, cutoff=0.5)
+    if not close and "." in key:
+        leaf = key.rsplit(".", 1)[1]
+        leaves = {f.key.rsplit(".", 1)[-1]: f.key for f in FIELDS}
+        hit = difflib.get_close_matches(leaf, list(leaves), n=1, cutoff=0.6)
+        close = [leaves[hit[0]]] if hit else []
+    return f'; did you mean "{close[0]}"?' if close else ""
+
+
+def _fmt(value: Any, unit: str = "") -> str:
+    text = f'"{value}"' if isinstance(value, str) else repr(value)
+    return f"{text} {unit}".strip() if unit and unit != "-" and not isinstance(value, str) else text
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _check_field(f: Field, value: Any) -> Any:
+    """Returns the normalised value or raises CaseError."""
+    def bad(why: str | None = None) -> CaseError:
+        return CaseError(f"{f.key} ({_fmt(value, f.unit)}) {why or 'is not allowed'}: must be {f.allowed()}")
+
+    if f.kind == "str":
+        if not isinstance(value, str):
+            raise bad("is not a string")
+        return value
+    if f.kind == "bool":
+        if not isinstance(value, bool):
+            raise bad("is not a boolean")
+        return value
+    if f.kind == "choice":
+        if value not in f.choices:
+            raise bad()
+        return value
+    if f.kind == "float-or-choice" and isinstance(value, str):
+        if value not in f.choices:
+            raise bad()
+        return value
+    if f.kind in ("float", "int", "float-or-choice"):
+        if not _is_number(value):
+            raise bad("is not a number")
+        if f.kind == "int":
+            if isinstance(value, float) and not value.is_integer():
+                raise bad("is not an integer")
+            value = int(value)
+        else:
+            value = float(value)
+        if not math.isfinite(value):
+            raise bad("is not finite")
+        if f.low is not None and (value < f.low or (f.low_open and value == f.low)):
+            raise bad("is out of range")
+        if f.high is not None and (value > f.high or (f.high_open and value == f.high)):
+            raise bad("is out of range")
+        return value
+    if f.kind == "floats":
+        if not isinstance(value, list) or not all(_is_number(v) and math.isfinite(v) for v in value):
+            raise bad("is not a list of finite numbers")
+        return [float(v) for v in value]
+    if f.kind == "blocks":
+        if not isinstance(value, list):
+            raise bad("is not a list")
+        blocks = []
+        for i, b in enumerate(value):
+            ok = isinstance(b, Mapping) and set(b) == {"x", "y"} and all(
+                isinstance(b[c], list) and len(b[c]) == 2 and all(_is_number(t) and math.isfinite(t) for t in b[c]) for c in ("x", "y")
+            )
+            if not ok:
+                raise CaseError(f"{f.key}[{i}] ({b!r}) must be {{ x = [x0, x1], y = [y0, y1] }} in m")
+            x0, x1 = (float(t) for t in b["x"])
+            y0, y1 = (float(t) for t in b["y"])
+            if not (x1 > x0 and y1 > y0):
+                raise CaseError(f"{f.key}[{i}] (x = [{x0}, {x1}], y = [{y0}, {y1}] m) must have x1 > x0 and y1 > y0")
+            blocks.append({"x": [x0, x1], "y": [y0, y1]})
+        return blocks
+    raise AssertionError(f"unknown field kind {f.kind}")
+
+
+class Case:
+    """A validated case. Build with `Case.preset`, `Case.from_toml` or `Case.from_dict`."""
+
+    def __init__(self, data: Mapping[str, Any] | None = None):
+        flat = _flatten(data or {})
+        unknown = [k for k in flat if k not in BY_KEY]
+        if unknown:
+            k = unknown[0]
+            raise CaseError(f'unknown case key "{k}"{_suggest(k)}')
+        values = {f.key: copy.deepcopy(f.default) for f in FIELDS}
+        for k, v in flat.items():
+            values[k] = _check_field(BY_KEY[k], v)
+        self._values = values
+        self.notes: list[str] = []
+        self.warnings: list[str] = []
+        self._check_rules()
+
+    # construction -------------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> "Case":
+        return cls(data)
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> "Case":
+        path = Path(path)
+        try:
+            text = path.read_text()
+        except OSError as e:
+            raise CaseError(f"cannot read case file {path}: {e.strerror}") from None
+        return cls.from_toml_string(text, source=str(path))
+
+    @classmethod
+    def from_toml_string(cls, text: str, source: str = "<string>") -> "Case":
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as e:
+            raise CaseError(f"{source}: malformed TOML: {e}") from None
+        return cls(data)
+
+    @classmethod
+    def preset(cls, name: str) -> "Case":
+        from .presets import PRESETS
+
+        if name not in PRESETS:
+            close = difflib.get_close_matches(name, list(PRESETS), n=1)
+            hint = f'; did you mean "{close[0]}"?' if close else ""
+            raise CaseError(f'unknown preset "{name}"{hint} (see `flumesph presets`)')
+        return cls(PRESETS[name].data)
+
+    @classmethod
+    def load(cls, spec: str) -> "Case":
+        """A preset name or a path to a TOML file."""
+        from .presets import PRESETS
+
+        if spec in PRESETS:
+            return cls.preset(spec)
+        if spec.endswith(".toml") or Path(spec).exists():
+            return cls.from_toml(spec)
+        return cls.preset(spec)
+
+    def with_overrides(self, overrides: Mapping[str, Any]) -> "Case":
+        """A new case with dotted keys replaced (the same keys as `--set`)."""
+        flat = _flatten(self.to_dict())
+        for k, v in overrides.items():
+            if k not in BY_KEY:
+                raise CaseError(f'unknown case key "{k}"{_suggest(k)}')
+            flat[k] = v
+        return Case(_nest(flat))
+
+    # access -------------------------------------------------------------------------
+    def __getitem__(self, key: str) -> Any:
+        return self._values[key]
+
+    def get(self, key: str) -> Any:
+        return self._values[key]
+
+    @property
+    def name(self) -> str:
+        return self._values["name"]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Fully resolved case, nested by section, SI units."""
+        return _nest(copy.deepcopy(self._values))
+
+    def to_toml(self) -> str:
+        return tomli_w.dumps(self.to_dict())
+
+    def __repr__(self) -> str:
+        return f"Case({self.name!r})"
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Case) and other._values == self._values
+
+    # derived quantities ---------------------------------------------------------------
+    @property
+    def h(self) -> float:
+        return self["numerics.h_over_dx"] * self["numerics.dx"]
+
+    def gravity_vector(self) -> tuple[float, float]:
+        """g (sin θ, −cos θ), tan θ = S₀ (exact tilt, not the small-slope g(S₀, −1))."""
+        theta = math.atan(self["domain.slope"])
+        g = self["domain.gravity"]
+        return g * math.sin(theta), -g * math.cos(theta)
+
+    def expected_speed(self) -> float:
+        """A scale of the flow speed, to check c₀ against (m/s)."""
+        kind = self["domain.kind"]
+        v = self["initial.velocity"]
+        u0 = abs(v) if isinstance(v, float) else max((abs(u) for u in self["initial.profile_u"]), default=0.0)
+        g = self["domain.gravity"]
+        if kind == "channel":
+            ny = self["domain.height"]
+            nu = self["fluid.viscosity"]
+            fx = abs(self["body_force.x"]) + abs(self.gravity_vector()[0])
+            poiseuille = fx * ny * ny / (8 * nu) if nu > 0 else 0.0
+            return max(u0, poiseuille)
+        depth = self["domain.depth"] if kind == "flume" else max((b["y"][1] for b in self["domain.fluid_blocks"]), default=0.0)
+        return max(u0, math.sqrt(g * depth))
+
+    # cross-field rules ----------------------------------------------------------------
+    def _check_rules(self) -> None:
+        v = self._values
+        dx, kind = v["numerics.dx"], v["domain.kind"]
+        support = 2 * self.h * (1 + v["numerics.neighbour_skin"])
+
+        def rounded(key: str) -> None:
+            n = round(v[key] / dx)
+            if n < 1:
+                raise CaseError(f"{key} ({v[key]:g} m) must be at least one particle spacing numerics.dx ({dx:g} m)")
+            if abs(n * dx - v[key]) > 1e-9 * max(1.0, v[key]):
+                self.notes.append(f"{key} {v[key]:g} m rounded to {n} × Δx = {n * dx:.6g} m")
+
+        rounded("domain.length")
+        if kind in ("flume", "channel") and v["domain.length"] < 3 * support:
+            raise CaseError(
+                f"domain.length ({v['domain.length']:g} m) must be at least 3 neighbour cells, 3 × 2h(1 + skin) = {3 * support:.4g} m, for a periodic domain"
+            )
+        if kind == "flume":
+            rounded("domain.depth")
+            if v["domain.depth"] < 2 * dx:
+                raise CaseError(f"domain.depth ({v['domain.depth']:g} m) must hold at least 2 particle layers (2Δx = {2 * dx:g} m)")
+        if kind in ("channel", "tank"):
+            rounded("domain.height")
+            if v["domain.height"] < 2 * dx:
+                raise CaseError(f"domain.height ({v['domain.height']:g} m) must hold at least 2 particle layers (2Δx = {2 * dx:g} m)")
+        if kind == "tank":
+            blocks = v["domain.fluid_blocks"]
+            if not blocks:
+                raise CaseError('domain.fluid_blocks ([]) must list at least one fluid rectangle for domain.kind = "tank"')
+            length, height = v["domain.length"], v["domain.height"]
+            for i, b in enumerate(blocks):
+                if b["x"][0] < 0 or b["x"][1] > length + 1e-12 or b["y"][0] < 0 or b["y"][1] > height + 1e-12:
+                    raise CaseError(
+                        f"domain.fluid_blocks[{i}] (x = {b['x']}, y = {b['y']} m) must lie inside the tank [0, {length:g}] × [0, {height:g}] m"
+                    )
+        if v["bed.drag"]:
+            if kind != "flume":
+                raise CaseError(f'bed.drag (true) needs domain.kind = "flume", not "{kind}"')
+            if v["bed.roughness_height"] >= v["domain.depth"]:
+                raise CaseError(
+                    f"bed.roughness_height ({v['bed.roughness_height']:g} m) must be below the water depth domain.depth ({v['domain.depth']:g} m)"
+                )
+            if v["bed.roughness_height"] > v["bed.sphere_diameter"]:
+                raise CaseError(
+                    f"bed.roughness_height ({v['bed.roughness_height']:g} m) must not exceed bed.sphere_diameter ({v['bed.sphere_diameter']:g} m): the sphere tops sit at h_d"
+                )
+        if v["initial.velocity"] == "profile":
+            ys, us = v["initial.profile_y"], v["initial.profile_u"]
+            if len(ys) < 2 or len(ys) != len(us):
+                raise CaseError(
+                    f"initial.profile_y ({len(ys)} values) and initial.profile_u ({len(us)} values) must have the same length ≥ 2 when initial.velocity = \"profile\""
+                )
+            if any(b <= a for a, b in zip(ys, ys[1:])):
+                raise CaseError("initial.profile_y must be strictly increasing")
+        c0, speed = v["fluid.sound_speed"], self.expected_speed()
+        if speed > 0 and c0 < 10 * speed:
+            self.warnings.append(
+                f"fluid.sound_speed ({c0:g} m/s) is below 10× the expected flow speed ({speed:.3g} m/s): density errors may exceed 1 %"
+            )

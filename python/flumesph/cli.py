@@ -1,0 +1,161 @@
+"""The `flumesph` command (contract in docs/design.md):
+
+    flumesph presets
+    flumesph run CASE [--out DIR] [--set KEY=VALUE ...] [--resume] [--force]
+    flumesph report DIR
+    flumesph validate [--quick]
+    flumesph bench [--case CASE] [--steps N]
+
+Exit status: 0 success, 2 bad input (case, arguments, run directory), 3 blow-up,
+130 interrupted (Ctrl-C / SIGTERM), 1 anything unexpected.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import tomllib
+from pathlib import Path
+from typing import Any, Sequence
+
+from .errors import CaseError, FlumesphError, InstabilityError, OutputError
+
+EXIT_BAD_INPUT = 2
+EXIT_UNSTABLE = 3
+EXIT_INTERRUPTED = 130
+
+
+def parse_value(text: str) -> Any:
+    """A --set value: a TOML literal (number, bool, string, array, inline table), else a bare string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def parse_sets(items: Sequence[str]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for item in items:
+        if "=" not in item:
+            raise CaseError(f'--set "{item}" must look like KEY=VALUE, e.g. --set numerics.dx=0.002')
+        k, v = item.split("=", 1)
+        out[k.strip()] = parse_value(v.strip())
+    return out
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="flumesph", description="2D SPH of shallow turbulent flow over a rough bed.")
+    sub = p.add_subparsers(dest="command", required=True)
+    sub.add_parser("presets", help="list built-in cases")
+    r = sub.add_parser("run", help="run a case (preset name or TOML file)")
+    r.add_argument("case")
+    r.add_argument("--out", help="run directory (default runs/NAME)")
+    r.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE", help="override a case field, e.g. numerics.dx=0.002")
+    r.add_argument("--resume", action="store_true", help="continue from the run directory's last checkpoint")
+    r.add_argument("--force", action="store_true", help="overwrite an existing run directory")
+    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    rep = sub.add_parser("report", help="write DIR/report/index.html")
+    rep.add_argument("dir")
+    v = sub.add_parser("validate", help="run the validation set and print the table")
+    v.add_argument("--quick", action="store_true")
+    b = sub.add_parser("bench", help="throughput as JSON")
+    b.add_argument("--case", default="flume")
+    b.add_argument("--steps", type=int, default=500)
+    b.add_argument("--threads", default="1,2", help="comma-separated thread counts (default 1,2)")
+    b.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
+    return p
+
+
+def _cmd_presets(_: argparse.Namespace) -> int:
+    from .presets import PRESETS
+
+    width = max(len(n) for n in PRESETS)
+    for name, preset in PRESETS.items():
+        print(f"{name:<{width}}  {preset.description}")
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .case import Case
+    from .simulation import Simulation
+
+    if args.resume:
+        raise CaseError("--resume: checkpoints are not implemented yet (issue #6); rerun the case without --resume")
+    case = Case.load(args.case)
+    if args.sets:
+        case = case.with_overrides(parse_sets(args.sets))
+    for note in case.notes:
+        print(f"note: {note}", file=sys.stderr)
+    for warning in case.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+    out = Path(args.out) if args.out else Path("runs") / case.name
+    sim = Simulation(case, out=out, force=args.force)
+    print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {case['time.t_end']:g} s -> {out}", file=sys.stderr)
+
+    def on_term(signum, frame):  # SIGTERM stops like Ctrl-C
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, on_term)
+    try:
+        summary = sim.run(progress=not args.no_progress)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted at t = {sim.time:.4f} s (step {sim.steps}); outputs so far are in {out}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    print(json.dumps({k: summary[k] for k in ("case", "steps", "t_end_s", "wall_time_s", "particle_steps_per_s", "depth_averaged_velocity_ms")}, indent=1))
+    print(out)
+    return 0
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from .bench import bench
+    from .case import Case
+
+    case = Case.load(args.case)
+    if args.sets:
+        case = case.with_overrides(parse_sets(args.sets))
+    try:
+        threads = tuple(int(t) for t in args.threads.split(","))
+    except ValueError:
+        raise CaseError(f'--threads "{args.threads}" must be comma-separated integers, e.g. 1,2') from None
+    print(json.dumps(bench(case, steps=args.steps, threads=threads), indent=2))
+    return 0
+
+
+def _not_yet(what: str, issue: int):
+    def run(_: argparse.Namespace) -> int:
+        print(f"error: flumesph {what} is not implemented yet (issue #{issue})", file=sys.stderr)
+        return 1
+
+    return run
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    commands = {
+        "presets": _cmd_presets,
+        "run": _cmd_run,
+        "bench": _cmd_bench,
+        "report": _not_yet("report", 4),
+        "validate": _not_yet("validate", 4),
+    }
+    try:
+        return commands[args.command](args)
+    except (CaseError, OutputError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except InstabilityError as e:
+        print(f"error: {e}", file=sys.stderr)
+        if e.hint:
+            print(f"hint: {e.hint}", file=sys.stderr)
+        return EXIT_UNSTABLE
+    except KeyboardInterrupt:
+        print("\ninterrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except FlumesphError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

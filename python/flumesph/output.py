@@ -1,0 +1,123 @@
+"""Writers for the run directory: atomic text files, the CSV time series and
+ParaView-readable particle snapshots (VTK XML PolyData, .vtp, with a .pvd time index)."""
+from __future__ import annotations
+
+import base64
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from .errors import OutputError
+
+
+def write_atomic(path: Path, data: bytes | str) -> None:
+    """Writes to a temporary file beside `path`, flushes, then renames: the file is
+    either complete or absent, never half-written."""
+    path = Path(path)
+    raw = data.encode() if isinstance(data, str) else data
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(raw)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+    except OSError as e:
+        raise OutputError(f"cannot write {path}: {e.strerror or e}") from None
+
+
+def write_json(path: Path, obj: Mapping[str, Any]) -> None:
+    write_atomic(path, json.dumps(obj, indent=2, allow_nan=False, default=_json_default) + "\n")
+
+
+def _json_default(o: Any) -> Any:
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
+_VTK_TYPES = {np.dtype("float64"): "Float64", np.dtype("float32"): "Float32", np.dtype("int32"): "Int32", np.dtype("uint32"): "UInt32", np.dtype("uint8"): "UInt8", np.dtype("int64"): "Int64"}
+
+
+def _data_array(name: str, arr: np.ndarray, components: int = 1) -> str:
+    arr = np.ascontiguousarray(arr)
+    if arr.dtype == np.bool_:
+        arr = arr.astype(np.uint8)
+    vtk_type = _VTK_TYPES[arr.dtype]
+    payload = arr.tobytes()
+    header = np.array([len(payload)], dtype=np.uint32).tobytes()
+    enc = base64.b64encode(header).decode() + base64.b64encode(payload).decode()
+    return f'<DataArray type="{vtk_type}" Name="{name}" NumberOfComponents="{components}" format="binary">{enc}</DataArray>'
+
+
+def vtp_bytes(particles: Mapping[str, np.ndarray], time: float) -> bytes:
+    """VTK XML PolyData of particles as vertices, with every field as point data.
+    Units: x, y m; u, v m/s; rho kg/m³; p Pa; mass kg; nu_t m²/s; tau_xy Pa."""
+    x, y = particles["x"], particles["y"]
+    n = len(x)
+    points = np.column_stack([x, y, np.zeros(n)]).astype(np.float64)
+    fields = []
+    vel = np.column_stack([particles["u"], particles["v"], np.zeros(n)])
+    fields.append(_data_array("velocity", vel, 3))
+    for name in ("rho", "p", "mass", "nu_t", "tau_xy", "div_r", "id", "is_wall"):
+        if name in particles:
+            fields.append(_data_array(name, np.asarray(particles[name])))
+    conn = np.arange(n, dtype=np.int64)
+    offs = np.arange(1, n + 1, dtype=np.int64)
+    xml = (
+        '<?xml version="1.0"?>\n'
+        '<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" header_type="UInt32">\n'
+        "<PolyData>\n"
+        f'<FieldData><DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">{time!r}</DataArray></FieldData>\n'
+        f'<Piece NumberOfPoints="{n}" NumberOfVerts="{n}" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="0">\n'
+        f'<PointData Vectors="velocity">{"".join(fields)}</PointData>\n'
+        f"<Points>{_data_array('Points', points, 3)}</Points>\n"
+        f"<Verts>{_data_array('connectivity', conn)}{_data_array('offsets', offs)}</Verts>\n"
+        "</Piece>\n</PolyData>\n</VTKFile>\n"
+    )
+    return xml.encode()
+
+
+def pvd_text(entries: list[tuple[float, str]]) -> str:
+    rows = "\n".join(f'  <DataSet timestep="{t!r}" group="" part="0" file="{f}"/>' for t, f in entries)
+    return f'<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n{rows}\n</Collection>\n</VTKFile>\n'
+
+
+class TimeSeries:
+    """Rows of whole-domain quantities, kept in memory and rewritten atomically."""
+
+    COLUMNS = (
+        ("time_s", "time_s"),
+        ("steps", "steps"),
+        ("dt_s", "dt_s"),
+        ("depth_averaged_velocity_ms", "mean_u_ms"),
+        ("kinetic_energy_j", "kinetic_energy_j"),
+        ("max_speed_ms", "max_speed_ms"),
+        ("total_mass_kg", "total_mass_kg"),
+        ("min_density_kgm3", "min_rho_kgm3"),
+        ("max_density_kgm3", "max_rho_kgm3"),
+    )
+
+    def __init__(self) -> None:
+        self.rows: list[tuple] = []
+
+    def add(self, diag: Mapping[str, Any]) -> None:
+        self.rows.append(tuple(diag[src] for _, src in self.COLUMNS))
+
+    def column(self, name: str) -> np.ndarray:
+        i = [c for c, _ in self.COLUMNS].index(name)
+        return np.array([r[i] for r in self.rows], dtype=float)
+
+    def csv(self) -> str:
+        head = ",".join(c for c, _ in self.COLUMNS)
+        lines = [head] + [",".join(repr(v) if isinstance(v, float) else str(v) for v in r) for r in self.rows]
+        return "\n".join(lines) + "\n"

@@ -1,0 +1,122 @@
+"""Every case field, declared once: name, type, unit, default, bounds and meaning.
+
+The TOML loader, the `--set` overrides, the CLI help and docs/case-reference.md are all
+generated from this table, so they cannot drift apart.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Field:
+    key: str  # dotted: section.name
+    kind: str  # "float", "int", "bool", "str", "choice", "float-or-choice", "blocks", "floats"
+    default: Any
+    unit: str
+    doc: str
+    low: float | None = None  # inclusive unless low_open
+    high: float | None = None  # inclusive unless high_open
+    low_open: bool = False
+    high_open: bool = False
+    choices: tuple[str, ...] = field(default_factory=tuple)
+
+    def allowed(self) -> str:
+        """What is allowed, in words, for error messages and docs."""
+        if self.kind == "choice":
+            return "one of " + ", ".join(f'"{c}"' for c in self.choices)
+        if self.kind == "bool":
+            return "true or false"
+        if self.kind == "blocks":
+            return "a list of { x = [x0, x1], y = [y0, y1] } rectangles in m"
+        if self.kind == "floats":
+            return "a list of numbers"
+        if self.kind == "str":
+            return "a string"
+        rng = self.range_text()
+        if self.kind == "float-or-choice":
+            alt = " or ".join(f'"{c}"' for c in self.choices)
+            return f"a number {rng} or {alt}".replace("  ", " ")
+        noun = "an integer" if self.kind == "int" else "a number"
+        return f"{noun} {rng}".strip()
+
+    def range_text(self) -> str:
+        if self.low is None and self.high is None:
+            return ""
+        lo = "(" if self.low_open else "["
+        hi = ")" if self.high_open else "]"
+        a = "-∞" if self.low is None else f"{self.low:g}"
+        b = "∞" if self.high is None else f"{self.high:g}"
+        if self.low is None:
+            lo = "("
+        if self.high is None:
+            hi = ")"
+        return f"in {lo}{a}, {b}{hi}"
+
+
+F = Field
+FIELDS: tuple[Field, ...] = (
+    F("name", "str", "case", "", "Case name, reported in summary.json."),
+    # domain
+    F("domain.kind", "choice", "flume", "", "Geometry: periodic flume with a bed and a free surface; periodic channel between a bed and a lid; or a closed tank with fluid blocks.", choices=("flume", "channel", "tank")),
+    F("domain.length", "float", 0.2, "m", "Streamwise length (the period for flume and channel), rounded to a whole number of Δx.", low=0.0, low_open=True, high=100.0),
+    F("domain.depth", "float", 0.046, "m", "Flume: initial water depth above the bed (total depth H), rounded to a whole number of Δx.", low=0.0, low_open=True, high=10.0),
+    F("domain.height", "float", 0.05, "m", "Channel: plate spacing; tank: wall height.", low=0.0, low_open=True, high=100.0),
+    F("domain.slope", "float", 0.0, "-", "Bed slope S₀ = tan θ; gravity is tilted to g(sin θ, −cos θ).", low=-1.0, high=1.0),
+    F("domain.gravity", "float", 9.81, "m/s²", "Magnitude of gravity.", low=0.0, high=100.0),
+    F("domain.fluid_blocks", "blocks", [], "m", "Tank: rectangles of fluid at the start."),
+    # fluid
+    F("fluid.density", "float", 1000.0, "kg/m³", "Reference density ρ₀.", low=0.0, low_open=True, high=1e5),
+    F("fluid.viscosity", "float", 1.0e-6, "m²/s", "Kinematic viscosity ν₀ (Lo & Shao laminar term).", low=0.0, high=10.0),
+    F("fluid.sound_speed", "float", 60.0, "m/s", "Numerical speed of sound c₀ (keep ≥ 10× the flow speed).", low=0.0, low_open=True, high=1e5),
+    F("fluid.eos", "choice", "tait", "", "Equation of state: Tait P = B[(ρ/ρ₀)^γ − 1] or linear P = c₀²(ρ − ρ₀).", choices=("tait", "linear")),
+    F("fluid.gamma", "float", 7.0, "-", "Tait exponent γ.", low=1.0, high=10.0),
+    # numerics
+    F("numerics.dx", "float", 0.0015, "m", "Initial particle spacing Δx.", low=0.0, low_open=True, high=1.0),
+    F("numerics.h_over_dx", "float", 1.5, "-", "Smoothing length h as a multiple of Δx.", low=1.0, high=3.0),
+    F("numerics.kernel", "choice", "cubic-spline", "", "Smoothing kernel.", choices=("cubic-spline", "wendland-c2")),
+    F("numerics.tensile_correction", "choice", "auto", "", "Monaghan (2000) tensile correction: auto = on with the cubic spline (as SPHysics), off with Wendland.", choices=("auto", "on", "off")),
+    F("numerics.integrator", "choice", "predictor-corrector", "", "Time integration (SPHysics predictor-corrector).", choices=("predictor-corrector",)),
+    F("numerics.cfl", "float", 0.15, "-", "CFL number of the variable time step.", low=0.0, low_open=True, high=1.0),
+    F("numerics.xsph_epsilon", "float", 0.0, "-", "XSPH ε (0: off, as in the paper).", low=0.0, high=1.0),
+    F("numerics.viscosity", "choice", "laminar", "", "Viscous term: Lo & Shao laminar (ν₀) or Monaghan artificial (α).", choices=("laminar", "artificial")),
+    F("numerics.artificial_alpha", "float", 0.1, "-", "Artificial viscosity α (with numerics.viscosity = \"artificial\").", low=0.0, high=10.0),
+    F("numerics.density_filter", "choice", "mls", "", "Density re-initialisation filter.", choices=("mls", "shepard", "none")),
+    F("numerics.filter_interval", "int", 30, "steps", "Steps between density filter applications.", low=1, high=1_000_000),
+    F("numerics.wall_layers", "int", 2, "-", "Layers of dynamic boundary particles, Δx/2 apart, staggered (SPHysics: 2).", low=1, high=12),
+    F("numerics.neighbour_skin", "float", 0.1, "-", "Verlet-list skin as a fraction of the support 2h.", low=0.0, high=1.0),
+    F("numerics.dt_min", "float", 1.0e-9, "s", "A time step below this is reported as a blow-up.", low=0.0, low_open=True, high=1.0),
+    F("numerics.density_band", "float", 0.2, "-", "A density outside ρ₀(1 ± band) is reported as a blow-up.", low=0.0, low_open=True, high=10.0),
+    F("numerics.threads", "int", 0, "-", "Worker threads (0: all cores).", low=0, high=1024),
+    # turbulence
+    F("turbulence.model", "choice", "none", "", "Sub-particle-scale closure.", choices=("none", "smagorinsky", "mixing-length")),
+    F("turbulence.smagorinsky_cs", "float", 0.12, "-", "Smagorinsky constant C_s.", low=0.0, high=10.0),
+    F("turbulence.ci", "float", 0.0066, "-", "Isotropic SPS constant C_I.", low=0.0, high=1.0),
+    F("turbulence.filter_width", "float", 0.0, "m", "SPS filter width Δ (0: Δx/√2 as in SPHysics).", low=0.0, high=1.0),
+    F("turbulence.kappa", "float", 0.41, "-", "von Kármán constant κ of the mixing length.", low=0.0, low_open=True, high=1.0),
+    F("turbulence.lambda", "float", 0.09, "-", "Outer mixing-length ratio λ (l_m = λH above y/H = λ/κ).", low=0.0, low_open=True, high=1.0),
+    F("turbulence.depth", "choice", "column", "", "H in the mixing length: the local column depth (free surface of each 2h-wide column) or the initial depth.", choices=("column", "initial")),
+    F("turbulence.depth_update_interval", "int", 10, "steps", "Steps between updates of the column depth.", low=1, high=1_000_000),
+    # bed
+    F("bed.drag", "bool", False, "", "Drag of a bed of spheres on fluid inside the roughness layer (paper Eq. 14-16)."),
+    F("bed.sphere_diameter", "float", 0.025, "m", "Sphere diameter D.", low=0.0, low_open=True, high=1.0),
+    F("bed.roughness_height", "float", 0.01, "m", "h_d: height of the sphere tops above the flume bed.", low=0.0, high=1.0),
+    F("bed.drag_coefficient", "float", 0.8, "-", "Drag coefficient C_d.", low=0.0, high=10.0),
+    F("bed.unit_width", "float", 1.0, "m", "b, the unit width of the 2D model in the drag.", low=0.0, low_open=True, high=100.0),
+    F("bed.drag_form", "choice", "paper", "", "paper: A_d = 2 l_r Δx per particle; resolution-independent: Δx replaced by 1.5 mm.", choices=("paper", "resolution-independent")),
+    # forcing and start
+    F("body_force.x", "float", 0.0, "m/s²", "Extra streamwise body acceleration.", low=-1e4, high=1e4),
+    F("body_force.y", "float", 0.0, "m/s²", "Extra bed-normal body acceleration.", low=-1e4, high=1e4),
+    F("initial.velocity", "float-or-choice", "rest", "m/s", "Initial streamwise velocity: a number (uniform), \"rest\", or \"profile\" (the table initial.profile_y, initial.profile_u).", low=-100.0, high=100.0, choices=("rest", "profile")),
+    F("initial.profile_y", "floats", [], "m", "Heights of the initial velocity table (increasing)."),
+    F("initial.profile_u", "floats", [], "m/s", "Velocities of the initial velocity table."),
+    F("time.t_end", "float", 1.0, "s", "Simulated time to run to.", low=0.0, low_open=True, high=1e6),
+    F("statistics.start", "float", 0.0, "s", "Start of the averaging window for summary statistics (0: the second half of the run).", low=0.0, high=1e6),
+    # output
+    F("output.snapshot_interval", "float", 0.0, "s", "Simulated time between particle snapshots (0: 20 over the run).", low=0.0, high=1e6),
+    F("output.timeseries_interval", "float", 0.0, "s", "Simulated time between rows of timeseries.csv (0: 500 rows over the run).", low=0.0, high=1e6),
+)
+
+BY_KEY: dict[str, Field] = {f.key: f for f in FIELDS}
+SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(f.key.split(".")[0] for f in FIELDS if "." in f.key))

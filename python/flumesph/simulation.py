@@ -1,0 +1,286 @@
+"""`Simulation`: runs a case's solver and calls samplers, writers and the progress bar on
+their schedules. The Python layer never loops over particles; the core does."""
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import time as _time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .case import Case
+from .errors import InstabilityError, OutputError
+from .output import TimeSeries, pvd_text, vtp_bytes, write_atomic, write_json
+
+PRECISION = "f64"
+
+
+def core_config(case: Case) -> dict[str, Any]:
+    """The core's SolverConfig (crates/flumesph-core/src/config.rs) for a case."""
+    dx = case["numerics.dx"]
+    kernel = case["numerics.kernel"]
+    tens = case["numerics.tensile_correction"]
+    depth = round(case["domain.depth"] / dx) * dx
+    return {
+        "dx": dx,
+        "h": case.h,
+        "kernel": kernel,
+        "tensile_correction": tens == "on" or (tens == "auto" and kernel == "cubic-spline"),
+        "rho0": case["fluid.density"],
+        "c0": case["fluid.sound_speed"],
+        "eos": case["fluid.eos"],
+        "gamma": case["fluid.gamma"],
+        "viscosity": case["numerics.viscosity"],
+        "nu": case["fluid.viscosity"],
+        "artificial_alpha": case["numerics.artificial_alpha"],
+        "turbulence": case["turbulence.model"],
+        "smagorinsky_cs": case["turbulence.smagorinsky_cs"],
+        "sps_ci": case["turbulence.ci"],
+        "sps_delta": case["turbulence.filter_width"] or dx / math.sqrt(2.0),
+        "mixing_length": {
+            "kappa": case["turbulence.kappa"],
+            "lambda": case["turbulence.lambda"],
+            "datum": 0.0,
+            "total_depth": depth,
+            "depth_source": case["turbulence.depth"],
+            "depth_update_interval": case["turbulence.depth_update_interval"],
+        },
+        "bed_drag": {
+            "enabled": case["bed.drag"],
+            "sphere_diameter": case["bed.sphere_diameter"],
+            "roughness_height": case["bed.roughness_height"],
+            "drag_coefficient": case["bed.drag_coefficient"],
+            "unit_width": case["bed.unit_width"],
+            "resolution_independent": case["bed.drag_form"] == "resolution-independent",
+        },
+        "xsph_epsilon": case["numerics.xsph_epsilon"],
+        "density_filter": case["numerics.density_filter"],
+        "filter_interval": case["numerics.filter_interval"],
+        "integrator": case["numerics.integrator"],
+        "cfl": case["numerics.cfl"],
+        "dt_min": case["numerics.dt_min"],
+        "density_band": case["numerics.density_band"],
+        "gravity": list(case.gravity_vector()),
+        "body_force": [case["body_force.x"], case["body_force.y"]],
+        "periodic_length": None,
+        "neighbour_skin": case["numerics.neighbour_skin"],
+        "threads": case["numerics.threads"],
+    }
+
+
+def core_geometry(case: Case) -> dict[str, Any]:
+    kind = case["domain.kind"]
+    if kind == "flume":
+        return {"kind": "flume", "length": case["domain.length"], "depth": case["domain.depth"]}
+    if kind == "channel":
+        return {"kind": "channel", "length": case["domain.length"], "height": case["domain.height"]}
+    return {"kind": "tank", "length": case["domain.length"], "height": case["domain.height"], "fluid_blocks": case["domain.fluid_blocks"]}
+
+
+def core_initial(case: Case) -> dict[str, Any]:
+    v = case["initial.velocity"]
+    if v == "rest":
+        return {"kind": "rest"}
+    if v == "profile":
+        return {"kind": "profile", "y": case["initial.profile_y"], "u": case["initial.profile_u"]}
+    return {"kind": "uniform", "u": float(v)}
+
+
+class Simulation:
+    """One run of a case. `out` (optional) is the run directory; an existing non-empty
+    directory is refused unless `force=True`."""
+
+    def __init__(self, case: Case, out: str | Path | None = None, *, force: bool = False):
+        self.case = case
+        self._solver = _core.Solver(json.dumps(core_config(case)), json.dumps(core_geometry(case)), case["numerics.wall_layers"], json.dumps(core_initial(case)))
+        self.out = Path(out) if out is not None else None
+        self.timeseries = TimeSeries()
+        self.status = "created"
+        self.wall_time_s = 0.0
+        self._snapshots: list[tuple[float, str]] = []
+        if self.out is not None:
+            self._prepare_out(force)
+
+    # run directory --------------------------------------------------------------------
+    def _prepare_out(self, force: bool) -> None:
+        out = self.out
+        assert out is not None
+        if out.exists() and (not out.is_dir() or any(out.iterdir())):
+            if not force:
+                raise OutputError(f"run directory {out} already exists and is not empty; pass --force (force=True) to overwrite it, or choose another --out")
+            if out.is_dir():
+                shutil.rmtree(out)
+            else:
+                out.unlink()
+        try:
+            (out / "snapshots").mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise OutputError(f"cannot create run directory {out}: {e.strerror}") from None
+        write_atomic(out / "case.toml", self.case.to_toml())
+
+    # state ------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return self._solver.time
+
+    @property
+    def steps(self) -> int:
+        return self._solver.steps
+
+    @property
+    def dt(self) -> float:
+        return self._solver.dt
+
+    @property
+    def n_fluid(self) -> int:
+        return self._solver.n_fluid
+
+    @property
+    def n_wall(self) -> int:
+        return self._solver.n_wall
+
+    def particles(self) -> dict[str, np.ndarray]:
+        """Copies of x, y (m), u, v (m/s), rho (kg/m³), p (Pa), mass (kg), is_wall, id,
+        nu_t (m²/s), tau_xy (SPS stress, Pa), div_r (∇·r, -)."""
+        return self._solver.particles()
+
+    def probe(self, x, y) -> dict[str, np.ndarray]:
+        """Shepard-interpolated u, v (m/s), p (Pa), rho (kg/m³), tau_xy (total shear
+        stress, Pa), nu_t (m²/s), plus the kernel sum `shepard` and ∇·r at points (m)."""
+        x = np.ascontiguousarray(np.atleast_1d(np.asarray(x, dtype=np.float64)))
+        y = np.ascontiguousarray(np.atleast_1d(np.asarray(y, dtype=np.float64)))
+        x, y = np.broadcast_arrays(x, y)
+        return self._solver.probe(np.ascontiguousarray(x), np.ascontiguousarray(y))
+
+    def diagnostics(self) -> dict[str, Any]:
+        return self._solver.diagnostics()
+
+    def stage_times(self) -> dict[str, float]:
+        return self._solver.stage_times()
+
+    # stepping ---------------------------------------------------------------------------
+    def advance_to(self, t: float) -> None:
+        """Steps until the simulated time reaches t (s); the last step is not shortened,
+        so `time` may pass t by less than one Δt. Writes nothing."""
+        start = _time.perf_counter()
+        try:
+            self._solver.advance_to(float(t))
+        finally:
+            self.wall_time_s += _time.perf_counter() - start
+
+    def run(self, progress: bool = False) -> dict[str, Any]:
+        """Runs to time.t_end with the output schedule; returns the summary. On Ctrl-C or
+        a blow-up the outputs so far are written before the exception propagates."""
+        t_end = self.case["time.t_end"]
+        snap_dt = self.case["output.snapshot_interval"] or t_end / 20
+        ts_dt = self.case["output.timeseries_interval"] or t_end / 500
+        next_snap, next_ts = self.time, self.time
+        bar = _progress_bar(t_end, self.time) if progress else None
+        last_flush = _time.perf_counter()
+        self.status = "running"
+        try:
+            while True:
+                if self.time >= next_ts:
+                    self.timeseries.add(self.diagnostics())
+                    while next_ts <= self.time:
+                        next_ts += ts_dt
+                if self.time >= next_snap:
+                    self._snapshot()
+                    while next_snap <= self.time:
+                        next_snap += snap_dt
+                if bar is not None:
+                    bar.n = min(self.time, t_end)
+                    rate = self.steps / self.wall_time_s if self.wall_time_s > 0 else 0.0
+                    bar.set_postfix_str(f"{self.steps} steps, {rate:,.0f} steps/s", refresh=False)
+                    bar.refresh()
+                if self.time >= t_end:
+                    break
+                self.advance_to(min(next_snap, next_ts, t_end))
+                if self.out is not None and _time.perf_counter() - last_flush > 10.0:
+                    self._write_tables()
+                    last_flush = _time.perf_counter()
+        except KeyboardInterrupt:
+            self.status = "interrupted"
+            self._finish()
+            raise
+        except InstabilityError:
+            self.status = "unstable"
+            self._finish()
+            raise
+        finally:
+            if bar is not None:
+                bar.close()
+        self.status = "completed"
+        if self._snapshots and self._snapshots[-1][0] != self.time:
+            self._snapshot()
+        self._finish()
+        return self.summary
+
+    # outputs ----------------------------------------------------------------------------
+    def _snapshot(self) -> None:
+        if self.out is None:
+            return
+        name = f"particles_{len(self._snapshots):06d}.vtp"
+        write_atomic(self.out / "snapshots" / name, vtp_bytes(self.particles(), self.time))
+        self._snapshots.append((self.time, name))
+        write_atomic(self.out / "snapshots" / "particles.pvd", pvd_text(self._snapshots))
+
+    def _write_tables(self) -> None:
+        if self.out is None:
+            return
+        write_atomic(self.out / "timeseries.csv", self.timeseries.csv())
+        write_json(self.out / "summary.json", self.summary)
+
+    def _finish(self) -> None:
+        if self.out is not None:
+            if not self.timeseries.rows or self.timeseries.rows[-1][1] != self.steps:
+                self.timeseries.add(self.diagnostics())
+            self._write_tables()
+
+    @property
+    def summary(self) -> dict[str, Any]:
+        """The run's numbers (SI units in the key names); null where not computed."""
+        n = self.n_fluid + self.n_wall
+        start = self.case["statistics.start"] or 0.5 * self.case["time.t_end"]
+        t = self.timeseries.column("time_s") if self.timeseries.rows else np.array([])
+        u = self.timeseries.column("depth_averaged_velocity_ms") if self.timeseries.rows else np.array([])
+        window = t >= start
+        return {
+            "case": self.case.name,
+            "status": self.status,
+            "n_fluid": self.n_fluid,
+            "n_wall": self.n_wall,
+            "steps": self.steps,
+            "t_end_s": self.time,
+            "wall_time_s": self.wall_time_s,
+            "particle_steps_per_s": n * self.steps / self.wall_time_s if self.wall_time_s > 0 else None,
+            "threads": self._solver.threads,
+            "precision": PRECISION,
+            "statistics_start_s": start,
+            "depth_averaged_velocity_ms": float(np.mean(u[window])) if window.any() else None,
+            "water_depth_mm": None,
+            "surface_sigma_mm": None,
+            "bed_shear_stress_pa": None,
+            "fitted_ks_mm": None,
+            "velocity_msep_pct": None,
+            "steady_time_s": None,
+            "mls_fallbacks": self._solver.mls_fallbacks,
+        }
+
+
+def _progress_bar(t_end: float, t0: float):
+    from tqdm import tqdm
+
+    return tqdm(
+        total=t_end,
+        initial=t0,
+        unit="s",
+        unit_scale=False,
+        bar_format="{l_bar}{bar}| t = {n:.3f}/{total:.3f} s [{elapsed}<{remaining}, {postfix}]",
+        dynamic_ncols=True,
+    )

@@ -1,0 +1,78 @@
+"""The command line: contract of design.md, one-line errors with exit status 2."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+import flumesph
+from flumesph.cli import main, parse_value
+
+
+def run_cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "flumesph", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_presets_lists_every_preset(capsys):
+    assert main(["presets"]) == 0
+    out = capsys.readouterr().out
+    for name in flumesph.PRESETS:
+        assert name in out
+
+
+def test_parse_value():
+    assert parse_value("0.002") == 0.002
+    assert parse_value("30") == 30
+    assert parse_value("true") is True
+    assert parse_value('"mls"') == "mls"
+    assert parse_value("mls") == "mls"
+    assert parse_value("[1, 2]") == [1, 2]
+
+
+def test_run_with_overrides(tmp_path):
+    out = tmp_path / "r"
+    r = run_cli("run", "flume", "--out", str(out), "--no-progress", "--set", "domain.length=0.03", "--set", "domain.depth=0.012",
+                "--set", "numerics.dx=0.002", "--set", "time.t_end=0.001", "--set", "turbulence.model=none")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["case"] == "flume" and s["steps"] > 0
+    assert (out / "case.toml").read_text().count("none") >= 1
+    assert str(out) in r.stdout
+
+
+@pytest.mark.parametrize(
+    "args,fragment",
+    [
+        (["run", "flume", "--set", "numerics.cfl=2"], "numerics.cfl (2.0)"),
+        (["run", "flume", "--set", "numerics.kernal=cubic-spline"], 'did you mean "numerics.kernel"'),
+        (["run", "flume", "--set", "dx"], "KEY=VALUE"),
+        (["run", "no-such-preset"], "unknown preset"),
+        (["run", "missing.toml"], "cannot read case file"),
+    ],
+)
+def test_bad_input_is_one_line_and_status_2(args, fragment, tmp_path):
+    r = run_cli(*args, "--out", str(tmp_path / "x"), cwd=tmp_path)
+    assert r.returncode == 2
+    lines = [l for l in r.stderr.splitlines() if l.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: ") and fragment in lines[0], r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_existing_run_directory_needs_force(tmp_path):
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / "f").write_text("x")
+    r = run_cli("run", "poiseuille", "--out", str(out), "--no-progress", "--set", "time.t_end=0.01")
+    assert r.returncode == 2 and "--force" in r.stderr
+    r = run_cli("run", "poiseuille", "--out", str(out), "--no-progress", "--set", "time.t_end=0.01", "--force")
+    assert r.returncode == 0, r.stderr
+
+
+def test_bench_prints_json():
+    r = run_cli("bench", "--case", "poiseuille", "--steps", "20", "--threads", "1,2")
+    assert r.returncode == 0, r.stderr
+    b = json.loads(r.stdout)
+    assert set(b["particle_steps_per_s"]) == {"1", "2"}
+    assert all(v > 0 for v in b["particle_steps_per_s"].values())
+    assert b["precision"] == "f64" and b["n_particles"] > 0
+    assert "forces" in b["stages_s"]["1"]

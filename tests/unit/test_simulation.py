@@ -1,0 +1,159 @@
+"""The Simulation API: stepping, particle access, probes, outputs, interruption."""
+import json
+import os
+import signal
+import threading
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import flumesph
+from flumesph import Case, OutputError, Simulation
+from flumesph.output import vtp_bytes
+
+
+def test_advance_to_and_particles(tiny_flume):
+    sim = Simulation(tiny_flume)
+    p0 = sim.particles()
+    assert set(p0) >= {"x", "y", "u", "v", "rho", "p", "mass", "is_wall", "id"}
+    n = len(p0["x"])
+    assert sim.n_fluid + sim.n_wall == n
+    sim.advance_to(0.001)
+    assert 0.001 <= sim.time < 0.001 + 2 * sim.dt
+    assert sim.steps > 0
+    p1 = sim.particles()
+    # nothing lost, mass exactly constant (compare by id: particles are re-sorted)
+    assert len(p1["x"]) == n
+    m0 = p0["mass"][np.argsort(p0["id"])]
+    m1 = p1["mass"][np.argsort(p1["id"])]
+    assert np.array_equal(m0, m1)
+    # walls do not move
+    w0 = np.sort(p0["x"][p0["is_wall"]])
+    w1 = np.sort(p1["x"][p1["is_wall"]])
+    assert np.array_equal(w0, w1)
+
+
+def test_same_case_same_bits(tiny_flume):
+    a, b = Simulation(tiny_flume), Simulation(tiny_flume)
+    a.advance_to(0.001)
+    b.advance_to(0.001)
+    pa, pb = a.particles(), b.particles()
+    for k in ("x", "y", "u", "v", "rho"):
+        assert np.array_equal(pa[k], pb[k])
+
+
+def test_thread_counts_give_the_same_bits(tiny_flume):
+    runs = []
+    for t in (1, 2):
+        sim = Simulation(tiny_flume.with_overrides({"numerics.threads": t}))
+        sim.advance_to(0.001)
+        runs.append(sim.particles())
+    for k in ("x", "y", "u", "v", "rho"):
+        assert np.array_equal(runs[0][k], runs[1][k])
+
+
+def test_probe_reproduces_a_uniform_state(tiny_flume):
+    # At start-up the fluid moves at 0.28 m/s everywhere: the Shepard interpolation of a
+    # constant is exact (to rounding) wherever the kernel sees fluid.
+    sim = Simulation(tiny_flume)
+    ys = np.linspace(0.002, 0.010, 5)
+    q = sim.probe(np.full_like(ys, 0.015), ys)
+    assert np.allclose(q["u"], 0.28, rtol=1e-12)
+    assert np.allclose(q["v"], 0.0, atol=1e-15)
+    assert np.all(q["shepard"] > 0.5)
+    # far above the water: no fluid in the support
+    far = sim.probe([0.015], [0.5])
+    assert far["shepard"][0] == 0.0 and np.isnan(far["u"][0])
+
+
+def test_run_writes_the_run_directory(tiny_flume, tmp_path):
+    out = tmp_path / "run"
+    sim = Simulation(tiny_flume, out=out)
+    summary = sim.run()
+    for name in ("case.toml", "summary.json", "timeseries.csv", "snapshots/particles.pvd"):
+        assert (out / name).is_file(), name
+    assert Case.from_toml(out / "case.toml") == tiny_flume
+    s = json.loads((out / "summary.json").read_text())
+    assert s == json.loads(json.dumps(summary))
+    for key in ("case", "n_fluid", "n_wall", "steps", "t_end_s", "wall_time_s", "particle_steps_per_s", "depth_averaged_velocity_ms", "water_depth_mm", "surface_sigma_mm", "bed_shear_stress_pa", "fitted_ks_mm", "velocity_msep_pct", "steady_time_s"):
+        assert key in s
+    assert s["status"] == "completed" and s["t_end_s"] >= 0.002
+    ts = pd.read_csv(out / "timeseries.csv")
+    assert ts["time_s"].is_monotonic_increasing and len(ts) >= 4
+    assert np.allclose(ts["total_mass_kg"], ts["total_mass_kg"][0], rtol=1e-13)
+    snaps = sorted((out / "snapshots").glob("*.vtp"))
+    assert len(snaps) >= 3
+    root = ET.fromstring((out / "snapshots" / "particles.pvd").read_text())
+    assert len(root.findall(".//DataSet")) == len(snaps)
+
+
+def test_existing_directory_is_not_overwritten(tiny_flume, tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "keep.txt").write_text("precious")
+    with pytest.raises(OutputError, match="--force"):
+        Simulation(tiny_flume, out=out)
+    assert (out / "keep.txt").read_text() == "precious"
+    Simulation(tiny_flume, out=out, force=True)
+    assert not (out / "keep.txt").exists()
+
+
+def test_vtp_is_valid_vtk_xml(tiny_flume):
+    import base64
+
+    sim = Simulation(tiny_flume)
+    p = sim.particles()
+    root = ET.fromstring(vtp_bytes(p, 0.5))
+    piece = root.find("PolyData/Piece")
+    n = int(piece.get("NumberOfPoints"))
+    assert n == len(p["x"])
+    pts = piece.find("Points/DataArray")
+    raw = base64.b64decode(pts.text)
+    nbytes = np.frombuffer(raw[:4], dtype=np.uint32)[0]
+    # header (4 bytes, base64 of 4 bytes = 8 chars) then the payload
+    payload = base64.b64decode(pts.text[8:])
+    xyz = np.frombuffer(payload, dtype=np.float64).reshape(-1, 3)
+    assert nbytes == n * 3 * 8
+    assert np.array_equal(xyz[:, 0], p["x"]) and np.array_equal(xyz[:, 1], p["y"])
+    names = {a.get("Name") for a in piece.findall("PointData/DataArray")}
+    assert {"velocity", "rho", "p", "mass", "id", "is_wall"} <= names
+
+
+def test_ctrl_c_stops_cleanly_with_outputs(tmp_path):
+    case = Case.preset("flume").with_overrides({"domain.length": 0.03, "domain.depth": 0.012, "numerics.dx": 0.002, "time.t_end": 100.0})
+    out = tmp_path / "run"
+    sim = Simulation(case, out=out)
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.run()
+    timer.cancel()
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "interrupted"
+    assert 0 < s["t_end_s"] < 100.0 and s["steps"] == sim.steps
+    assert (out / "timeseries.csv").is_file()
+    # the state is consistent: the run can go on
+    t = sim.time
+    sim.advance_to(t + 0.001)
+    assert sim.time > t
+
+
+def test_gil_is_released_while_stepping(tiny_flume):
+    # Another Python thread makes progress while the solver steps.
+    case = tiny_flume.with_overrides({"time.t_end": 1.0})
+    sim = Simulation(case)
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(1)
+
+    th = threading.Thread(target=count)
+    th.start()
+    sim.advance_to(0.02)
+    stop.set()
+    th.join()
+    assert len(ticks) > 1000

@@ -1,0 +1,81 @@
+"""Verification against exact solutions (physics.md section 4). Each runs in seconds, so
+they are part of the default suite; the tolerances are justified by the measured errors
+recorded in docs/validation.md."""
+import numpy as np
+import pytest
+
+from flumesph import Case, Simulation
+
+
+def poiseuille_series(y, t, F, L, nu, terms=100):
+    """Morris, Fox & Zhu (1997) transient plane Poiseuille flow, walls at y = 0 and L."""
+    u = F / (2 * nu) * y * (L - y)
+    for n in range(terms):
+        m = 2 * n + 1
+        u -= 4 * F * L**2 / (nu * np.pi**3 * m**3) * np.sin(np.pi * y * m / L) * np.exp(-(m**2) * np.pi**2 * nu * t / L**2)
+    return u
+
+
+def test_poiseuille_matches_the_series_solution():
+    case = Case.preset("poiseuille")
+    sim = Simulation(case)
+    F, L, nu = case["body_force.x"], case["domain.height"], case["fluid.viscosity"]
+    errors = {}
+    for t in (0.05, 0.1, 0.2, 0.5, 1.0):
+        sim.advance_to(t)
+        p = sim.particles()
+        fluid = ~p["is_wall"]
+        exact = poiseuille_series(p["y"][fluid], sim.time, F, L, nu)
+        errors[t] = np.sqrt(np.mean((p["u"][fluid] - exact) ** 2)) / exact.max()
+        assert np.all(np.abs(p["v"][fluid]) < 0.02 * exact.max())
+    # Measured: L2 error / u_max = 1.9-2.3 % at every time (20 particles across, DBC
+    # walls of 6 layers; 2 layers give 4.7 %). 3 % is the bound: it fails if the viscous
+    # term, the wall treatment or the time integration drift.
+    assert max(errors.values()) < 0.03, errors
+
+
+def test_incline_matches_the_laminar_profile():
+    case = Case.preset("incline")
+    sim = Simulation(case)
+    gx = case.gravity_vector()[0]
+    nu = case["fluid.viscosity"]
+    H = round(case["domain.depth"] / case["numerics.dx"]) * case["numerics.dx"]
+    n0 = sim.n_fluid
+    for t in (0.2, 0.3):  # steady after ~5 · 4H²/(π²ν) = 0.16 s
+        sim.advance_to(t)
+        p = sim.particles()
+        fluid = ~p["is_wall"]
+        y, u = p["y"][fluid], p["u"][fluid]
+        exact = gx / nu * (H * y - y**2 / 2)
+        err = np.sqrt(np.mean((u - exact) ** 2)) / exact.max()
+        # Measured 2.8-3.6 % (WCSPH pressure noise adds shear stress as the particle rows
+        # slide: 4.8 % at c₀ = 5 m/s, 2.7 % at 20 m/s). 5 % bounds it.
+        assert err < 0.05, (t, err)
+    assert sim.n_fluid == n0
+    # the free surface stays flat: top particles within a fraction of Δx of each other
+    top = y > H - case["numerics.dx"]
+    assert np.ptp(y[top]) < 0.2 * case["numerics.dx"]
+
+
+def test_still_water_is_hydrostatic():
+    case = Case.preset("still-water")
+    sim = Simulation(case)
+    n0 = sim.n_fluid
+    H = 0.05
+    sim.advance_to(1.0)
+    ys = np.linspace(0.01, 0.04, 7)  # away from bed (2h = 7.5 mm) and surface
+    q = sim.probe(np.full_like(ys, 0.05), ys)
+    exact = case["fluid.density"] * 9.81 * (H - ys)
+    rel = np.abs(q["p"] - exact) / exact
+    # Measured ≤ 2 % after 1 s (0.3-1.6 % at mid depth). "A few per cent": 4 %.
+    assert rel.max() < 0.04, rel
+    p = sim.particles()
+    fluid = ~p["is_wall"]
+    assert sim.n_fluid == n0
+    x, y = p["x"][fluid], p["y"][fluid]
+    assert x.min() > 0 and x.max() < 0.1 and y.min() > 0
+    # flat surface: the top layer stays within 2Δx in height, and the fluid is at rest to
+    # the level of the pressure noise (speeds ≪ √(gH) = 0.7 m/s)
+    top = y > np.percentile(y, 97)
+    assert np.ptp(y[top]) < 2 * case["numerics.dx"]
+    assert np.hypot(p["u"][fluid], p["v"][fluid]).max() < 0.03
