@@ -85,7 +85,7 @@ FIELDS: tuple[Field, ...] = (
     F("numerics.density_filter", "choice", "mls", "", "Density re-initialisation filter.", choices=("mls", "shepard", "none")),
     F("numerics.filter_interval", "int", 30, "steps", "Steps between density filter applications.", low=1, high=1_000_000),
     F("numerics.wall_layers", "int", 2, "-", "Layers of dynamic boundary particles, Δx/2 apart, staggered (SPHysics: 2).", low=1, high=12),
-    F("numerics.neighbour_skin", "float", 0.1, "-", "Verlet-list skin as a fraction of the support 2h.", low=0.0, high=1.0),
+    F("numerics.neighbour_skin", "float", 0.05, "-", "Verlet-list skin as a fraction of the support 2h.", low=0.0, high=1.0),
     F("numerics.dt_min", "float", 1.0e-9, "s", "A time step below this is reported as a blow-up.", low=0.0, low_open=True, high=1.0),
     F("numerics.density_band", "float", 0.2, "-", "A density outside ρ₀(1 ± band) is reported as a blow-up.", low=0.0, low_open=True, high=10.0),
     F("numerics.threads", "int", 0, "-", "Worker threads (0: all cores).", low=0, high=1024),

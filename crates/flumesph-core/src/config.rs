@@ -207,7 +207,7 @@ impl SolverConfig {
             gravity: [0.0, -9.81],
             body_force: [0.0, 0.0],
             periodic_length: None,
-            neighbour_skin: 0.1,
+            neighbour_skin: 0.05,
             threads: 0,
         }
     }

@@ -57,8 +57,12 @@ impl Eos {
         match self.kind {
             EosKind::Tait => {
                 let r = rho / self.rho0;
-                // c² = c₀² (ρ/ρ₀)^(γ−1)
-                self.c0 * r.powf(0.5 * (self.gamma - 1.0))
+                // c² = c₀² (ρ/ρ₀)^(γ−1); γ = 7 gives c = c₀ r³ without a pow call.
+                if self.gamma == 7.0 {
+                    self.c0 * r * r * r
+                } else {
+                    self.c0 * r.powf(0.5 * (self.gamma - 1.0))
+                }
             }
             EosKind::Linear => self.c0,
         }

@@ -23,8 +23,10 @@ use crate::state::{ParticleKind, Particles};
 use crate::{bed, tensile, viscosity, xsph, Real};
 
 /// What the neighbour side of a pair needs, packed so one gather loads it all.
+/// The first eight fields (one 64-byte cache line with the alignment) are all that the
+/// laminar pair loop reads; the SPS stress sits in the second line.
 #[derive(Debug, Clone, Copy, Default)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub struct NeighbourData {
     pub x: Real,
     pub y: Real,
@@ -36,15 +38,15 @@ pub struct NeighbourData {
     pub p_rho2: Real,
     /// m/ρ.
     pub vol: Real,
-    /// Tensile coefficient R.
-    pub tensile: Real,
-    /// Sound speed.
-    pub c: Real,
     /// τ/ρ² components.
     pub txx: Real,
     pub txy: Real,
     pub tyy: Real,
     pub is_fluid: Real,
+    /// Sound speed (artificial viscosity only).
+    pub c: Real,
+    /// Tensile coefficient R of this particle.
+    pub tensile: Real,
 }
 
 /// Rates and diagnostics of one evaluation, per particle.
@@ -298,7 +300,7 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
 
         let mut pterm = a.p_rho2 + nb.p_rho2;
         if TENSILE {
-            pterm += (a.tensile + nb.tensile) * tensile::factor(w, p.inv_w_dx);
+            pterm += (a.tensile + tensile::coefficient(nb.p_rho2)) * tensile::factor(w, p.inv_w_dx);
         }
         if ARTIFICIAL {
             pterm += viscosity::monaghan_1992::pi_ab(p.artificial_alpha, p.h, v_dot_r, r2, p.eta2, a.c, nb.c, a.rho, nb.rho);
@@ -417,7 +419,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             let d0 = a.x - blk.x[k];
             let dx = if d0 > half_period { d0 - period } else if d0 < -half_period { d0 + period } else { d0 };
             let dy = a.y - blk.y[k];
-            let r2 = dx * dx + dy * dy;
+            let r2 = dx.mul_add(dx, dy * dy);
             let inside = r2 < p.support2;
             let r = r2.sqrt();
             let q = r * inv_h;
@@ -436,11 +438,11 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             let mass = blk.mass[k];
             let du = a.u - blk.u[k];
             let dv = a.v - blk.v[k];
-            let v_dot_r = du * dx + dv * dy;
+            let v_dot_r = du.mul_add(dx, dv * dy);
             let fdx = f * dx;
             let fdy = f * dy;
 
-            drho[k] += mass * (du * fdx + dv * fdy);
+            drho[k] = mass.mul_add(du.mul_add(fdx, dv * fdy), drho[k]);
 
             let mut pterm = a.p_rho2 + blk.p_rho2[k];
             if TENSILE {
@@ -466,15 +468,15 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
                 ex += sxy * fdy;
                 ey += sxy * fdx;
             }
-            ax[k] += mass * (cx * fdx + ex);
-            ay[k] += mass * (cy * fdy + ey);
+            ax[k] = mass.mul_add(cx.mul_add(fdx, ex), ax[k]);
+            ay[k] = mass.mul_add(cy.mul_add(fdy, ey), ay[k]);
 
             let vdu = blk.vol[k] * du;
             let vdv = blk.vol[k] * dv;
-            g0[k] -= vdu * fdx;
-            g1[k] -= vdu * fdy;
-            g2[k] -= vdv * fdx;
-            g3[k] -= vdv * fdy;
+            g0[k] = (-vdu).mul_add(fdx, g0[k]);
+            g1[k] = (-vdu).mul_add(fdy, g1[k]);
+            g2[k] = (-vdv).mul_add(fdx, g2[k]);
+            g3[k] = (-vdv).mul_add(fdy, g3[k]);
             div_r[k] -= blk.vol[k] * r2 * f;
             let mu = (p.h * v_dot_r * inv_r2eta).abs();
             mu_max[k] = mu_max[k].max(if inside { mu } else { 0.0 });

@@ -72,6 +72,8 @@ pub struct Solver {
     surface_bins: Vec<Real>,
     bin_width: Real,
     bounds: Bounds,
+    /// (max fluid speed, max fluid acceleration) at the last Δt pass.
+    motion_bounds: (Real, Real),
     pool: Arc<rayon::ThreadPool>,
 }
 
@@ -164,6 +166,7 @@ impl Solver {
             surface_bins: Vec::new(),
             bin_width,
             bounds,
+            motion_bounds: (0.0, 0.0),
             pool,
         };
         let pool = solver.pool.clone();
@@ -172,6 +175,7 @@ impl Solver {
             solver.update_column_surface();
             solver.evaluate();
             solver.dt = solver.next_dt();
+            // The first step's reach check: speeds are known, accelerations from here.
         });
         Ok(solver)
     }

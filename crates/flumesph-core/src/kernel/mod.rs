@@ -95,8 +95,9 @@ impl Shape for CubicSplineShape {
     fn w_f(q: Real, inv_q: Real) -> (Real, Real) {
         let t = (2.0 - q).max(0.0);
         let inner = q < 1.0;
-        let w_in = 1.0 - 1.5 * q * q + 0.75 * q * q * q;
-        let f_in = -3.0 + 2.25 * q;
+        let q2 = q * q;
+        let w_in = q2.mul_add(Real::mul_add(0.75, q, -1.5), 1.0);
+        let f_in = Real::mul_add(2.25, q, -3.0);
         let w_out = 0.25 * t * t * t;
         let f_out = -0.75 * t * t * inv_q;
         (if inner { w_in } else { w_out }, if inner { f_in } else { f_out })
@@ -109,7 +110,7 @@ impl Shape for WendlandC2Shape {
     fn w_f(q: Real, _inv_q: Real) -> (Real, Real) {
         let t = (1.0 - 0.5 * q).max(0.0);
         let t3 = t * t * t;
-        (t3 * t * (2.0 * q + 1.0), -5.0 * t3)
+        (t3 * t * Real::mul_add(2.0, q, 1.0), -5.0 * t3)
     }
 }
 
