@@ -1,9 +1,15 @@
 """`flumesph bench`: throughput of the solver on a named case, as particle-steps per
-second for each thread count, with per-stage timings."""
+second for each thread count, with per-stage timings.
+
+Each thread count runs a warm-up, then `repeats` timed segments of `steps` steps on the
+same simulation. `particle_steps_per_s` is the best segment (the least disturbed by other
+work on a shared machine: the usual convention for throughput), and
+`particle_steps_per_s_median` the median, so the spread is visible."""
 from __future__ import annotations
 
 import os
 import platform
+import statistics
 import time
 from typing import Any
 
@@ -11,32 +17,53 @@ from .case import Case
 from .simulation import PRECISION, Simulation
 
 
-def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmup: int = 20) -> dict[str, Any]:
+def cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmup: int = 20, repeats: int = 3) -> dict[str, Any]:
     results: dict[str, Any] = {
         "case": case.name,
         "steps": steps,
+        "repeats": repeats,
         "precision": PRECISION,
-        "cpu": platform.processor() or platform.machine(),
+        "cpu": cpu_model(),
         "cpu_count": os.cpu_count(),
         "particle_steps_per_s": {},
+        "particle_steps_per_s_median": {},
         "ms_per_step": {},
         "stages_s": {},
     }
     for t in threads:
         sim = Simulation(case.with_overrides({"numerics.threads": t}))
         sim._solver.step(warmup)
-        before = sim.stage_times()
-        start = time.perf_counter()
-        sim._solver.step(steps)
-        elapsed = time.perf_counter() - start
-        after = sim.stage_times()
         n = sim.n_fluid + sim.n_wall
+        best: tuple[float, dict[str, float]] | None = None
+        rates = []
+        for _ in range(repeats):
+            before = sim.stage_times()
+            start = time.perf_counter()
+            sim._solver.step(steps)
+            elapsed = time.perf_counter() - start
+            after = sim.stage_times()
+            rates.append(n * steps / elapsed)
+            stages = {k: after[k] - before[k] for k in after if k != "neighbour_builds"}
+            stages["other"] = elapsed - sum(stages.values())
+            stages["neighbour_builds"] = after["neighbour_builds"] - before["neighbour_builds"]
+            if best is None or elapsed < best[0]:
+                best = (elapsed, stages)
+        assert best is not None
         results["n_particles"] = n
         results["n_fluid"] = sim.n_fluid
-        results["particle_steps_per_s"][str(t)] = n * steps / elapsed
-        results["ms_per_step"][str(t)] = 1e3 * elapsed / steps
-        stages = {k: after[k] - before[k] for k in after if k != "neighbour_builds"}
-        stages["other"] = elapsed - sum(stages.values())
-        stages["neighbour_builds"] = after["neighbour_builds"] - before["neighbour_builds"]
-        results["stages_s"][str(t)] = stages
+        results["particle_steps_per_s"][str(t)] = max(rates)
+        results["particle_steps_per_s_median"][str(t)] = statistics.median(rates)
+        results["ms_per_step"][str(t)] = 1e3 * best[0] / steps
+        results["stages_s"][str(t)] = best[1]
     return results

@@ -61,7 +61,8 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--quick", action="store_true")
     b = sub.add_parser("bench", help="throughput as JSON")
     b.add_argument("--case", default="flume")
-    b.add_argument("--steps", type=int, default=500)
+    b.add_argument("--steps", type=int, default=500, help="steps per timed segment (default 500)")
+    b.add_argument("--repeats", type=int, default=3, help="timed segments per thread count; the best is reported (default 3)")
     b.add_argument("--threads", default="1,2", help="comma-separated thread counts (default 1,2)")
     b.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
     return p
@@ -118,7 +119,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         threads = tuple(int(t) for t in args.threads.split(","))
     except ValueError:
         raise CaseError(f'--threads "{args.threads}" must be comma-separated integers, e.g. 1,2') from None
-    print(json.dumps(bench(case, steps=args.steps, threads=threads), indent=2))
+    print(json.dumps(bench(case, steps=args.steps, threads=threads, repeats=args.repeats), indent=2))
     return 0
 
 

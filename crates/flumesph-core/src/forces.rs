@@ -237,10 +237,66 @@ pub fn evaluate(params: &PairParams, list: &NeighbourList, data: &[NeighbourData
     rates.par_chunks_mut(chunk).zip(list.chunks.par_iter()).for_each(|(out, nchunk)| {
         for (local, r) in out.iter_mut().enumerate() {
             let a = nchunk.start + local;
-            let nbrs = nchunk.of(local);
-            *r = if data[a].is_fluid > 0.0 { fluid(params, &data[a], nbrs, data) } else { wall_particle(params, &data[a], nbrs, data) };
+            *r = particle_rates(params, fluid, a, nchunk.of(local), data);
         }
     });
+}
+
+/// Per-particle fields written by `evaluate_then` in the same parallel pass as the rates.
+pub struct PostFields<'a> {
+    pub tau_xx: &'a mut [Real],
+    pub tau_xy: &'a mut [Real],
+    pub tau_yy: &'a mut [Real],
+    pub nu_t: &'a mut [Real],
+}
+
+/// `evaluate`, then `post(a, rates_a)` for each particle while its rates are still in
+/// cache; a `Some([τxx, τxy, τyy, ν_t])` is stored in `fields`. Used for the SPS stress of
+/// the next evaluation, which saves a pass over all particles per evaluation. Safe because
+/// the pair loop reads only the packed `data`, never `fields`.
+pub fn evaluate_then<F>(
+    params: &PairParams,
+    list: &NeighbourList,
+    data: &[NeighbourData],
+    rates: &mut Vec<Rates>,
+    fields: PostFields<'_>,
+    post: F,
+) where
+    F: Fn(usize, &Rates) -> Option<[Real; 4]> + Sync,
+{
+    let n = data.len();
+    rates.resize(n, Rates::default());
+    let chunk = crate::neighbours::CHUNK;
+    let fluid = fluid_fn(params);
+    let PostFields { tau_xx, tau_xy, tau_yy, nu_t } = fields;
+    rates
+        .par_chunks_mut(chunk)
+        .zip(list.chunks.par_iter())
+        .zip(tau_xx.par_chunks_mut(chunk))
+        .zip(tau_xy.par_chunks_mut(chunk))
+        .zip(tau_yy.par_chunks_mut(chunk))
+        .zip(nu_t.par_chunks_mut(chunk))
+        .for_each(|(((((out, nchunk), txx), txy), tyy), nut)| {
+            for (local, r) in out.iter_mut().enumerate() {
+                let a = nchunk.start + local;
+                *r = particle_rates(params, fluid, a, nchunk.of(local), data);
+                if let Some([sxx, sxy, syy, nt]) = post(a, r) {
+                    txx[local] = sxx;
+                    txy[local] = sxy;
+                    tyy[local] = syy;
+                    nut[local] = nt;
+                }
+            }
+        });
+}
+
+#[inline(always)]
+fn particle_rates(params: &PairParams, fluid: FluidFn, a: usize, nbrs: &[u32], data: &[NeighbourData]) -> Rates {
+    if data[a].is_fluid > 0.0 {
+        fluid(params, &data[a], nbrs, data)
+    } else {
+        wall_particle(params, &data[a], nbrs, data)
+    }
 }
 
 /// Wall particles need continuity only (they do not move); their lists hold fluid only.

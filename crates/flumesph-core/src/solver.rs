@@ -45,6 +45,39 @@ pub struct Diagnostics {
     pub n_wall: usize,
 }
 
+/// What the end-of-step scan finds (see `Solver::scan`).
+#[derive(Debug, Clone, Copy)]
+struct Scan {
+    /// Lowest index of a broken particle, or usize::MAX.
+    broken: usize,
+    /// min over fluid of min(Δt_f, Δt_cv), s.
+    dt_bound: Real,
+    nu_t_max: Real,
+    speed2_max: Real,
+    accel2_max: Real,
+}
+
+impl Scan {
+    const EMPTY: Scan = Scan {
+        broken: usize::MAX,
+        dt_bound: Real::INFINITY,
+        nu_t_max: 0.0,
+        speed2_max: 0.0,
+        accel2_max: 0.0,
+    };
+
+    /// Exact (min/max only), so the result does not depend on how rayon splits the work.
+    fn merge(a: Scan, b: Scan) -> Scan {
+        Scan {
+            broken: a.broken.min(b.broken),
+            dt_bound: a.dt_bound.min(b.dt_bound),
+            nu_t_max: a.nu_t_max.max(b.nu_t_max),
+            speed2_max: a.speed2_max.max(b.speed2_max),
+            accel2_max: a.accel2_max.max(b.accel2_max),
+        }
+    }
+}
+
 /// Domain bounds outside which a fluid particle has escaped through a wall.
 #[derive(Debug, Clone, Copy)]
 struct Bounds {
@@ -174,7 +207,8 @@ impl Solver {
             solver.rebuild();
             solver.update_column_surface();
             solver.evaluate();
-            solver.dt = solver.next_dt();
+            let scan = solver.scan();
+            solver.apply_scan(&scan);
             // The first step's reach check: speeds are known, accelerations from here.
         });
         Ok(solver)
@@ -221,18 +255,8 @@ impl Solver {
     fn maybe_rebuild(&mut self) {
         let t = Instant::now();
         let d = self.list.max_displacement(&self.particles, self.periodic);
-        let vmax = self
-            .particles
-            .u
-            .par_iter()
-            .zip(&self.particles.v)
-            .map(|(u, v)| (u * u + v * v).sqrt())
-            .reduce(|| 0.0, Real::max);
-        let amax = self
-            .rates
-            .par_iter()
-            .map(|r| (r.ax * r.ax + r.ay * r.ay).sqrt())
-            .reduce(|| 0.0, Real::max);
+        // Speeds and accelerations of the state after the last step (from its scan).
+        let (vmax, amax) = self.motion_bounds;
         let reach = d + self.dt * vmax + self.dt * self.dt * amax;
         self.times.neighbours += t.elapsed().as_secs_f64();
         if 2.0 * reach >= self.config.support() * self.config.neighbour_skin {
@@ -281,20 +305,15 @@ impl Solver {
         );
     }
 
-    /// Packs the state, evaluates all rates, then the SPS stress for the next evaluation.
+    /// Packs the state and evaluates all rates; in the same pass, the SPS stress that the
+    /// next evaluation will use (from this evaluation's velocity gradient).
     fn evaluate(&mut self) {
         let t = Instant::now();
         forces::pack(&self.particles, &self.eos, &mut self.data);
-        forces::evaluate(&self.params, &self.list, &self.data, &mut self.rates);
-        self.times.forces += t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        self.update_sps_stress();
-        self.times.turbulence += t.elapsed().as_secs_f64();
-    }
-
-    fn update_sps_stress(&mut self) {
         let model = self.config.turbulence;
         if model == TurbulenceKind::None {
+            forces::evaluate(&self.params, &self.list, &self.data, &mut self.rates);
+            self.times.forces += t.elapsed().as_secs_f64();
             return;
         }
         let c = &self.config;
@@ -314,7 +333,6 @@ impl Solver {
                 .cloned()
                 .fold(Real::INFINITY, Real::min)
         };
-        let rates = &self.rates;
         let Particles {
             x,
             y,
@@ -326,71 +344,92 @@ impl Solver {
             nu_t,
             ..
         } = &mut self.particles;
-        tau_xx
-            .par_iter_mut()
-            .zip(tau_xy.par_iter_mut())
-            .zip(tau_yy.par_iter_mut())
-            .zip(nu_t.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (((txx, txy), tyy), nut))| {
-                if kind[i] != ParticleKind::Fluid {
-                    return;
+        let (x, y, rho, kind) = (&*x, &*y, &*rho, &*kind);
+        let sps = |i: usize, r: &Rates| -> Option<[Real; 4]> {
+            if kind[i] != ParticleKind::Fluid {
+                return None;
+            }
+            let g = &r.grad;
+            let s = sps_stress::strain_rate_magnitude(g);
+            let nut = match model {
+                TurbulenceKind::Smagorinsky => sps_stress::smagorinsky_nu_t(cs, delta, s),
+                TurbulenceKind::MixingLength => {
+                    let depth = match ml.depth_source {
+                        DepthSource::Initial => ml.total_depth,
+                        DepthSource::Column if !bins.is_empty() => {
+                            let b = (((x[i] - x0) / bw).floor().max(0.0) as usize)
+                                .min(bins.len() - 1);
+                            bins[b] - ml.datum
+                        }
+                        DepthSource::Column => ml.total_depth,
+                    };
+                    mixing_length::nu_t(y[i] - ml.datum, depth, ml.kappa, ml.lambda, s)
                 }
-                let g = &rates[i].grad;
-                let s = sps_stress::strain_rate_magnitude(g);
-                *nut = match model {
-                    TurbulenceKind::Smagorinsky => sps_stress::smagorinsky_nu_t(cs, delta, s),
-                    TurbulenceKind::MixingLength => {
-                        let depth = match ml.depth_source {
-                            DepthSource::Initial => ml.total_depth,
-                            DepthSource::Column if !bins.is_empty() => {
-                                let b = (((x[i] - x0) / bw).floor().max(0.0) as usize)
-                                    .min(bins.len() - 1);
-                                bins[b] - ml.datum
-                            }
-                            DepthSource::Column => ml.total_depth,
-                        };
-                        mixing_length::nu_t(y[i] - ml.datum, depth, ml.kappa, ml.lambda, s)
-                    }
-                    TurbulenceKind::None => 0.0,
-                };
-                let (a, b, c) = sps_stress::stress(g, rho[i], *nut, ci, delta);
-                *txx = a;
-                *txy = b;
-                *tyy = c;
-            });
+                TurbulenceKind::None => 0.0,
+            };
+            let (sxx, sxy, syy) = sps_stress::stress(g, rho[i], nut, ci, delta);
+            Some([sxx, sxy, syy, nut])
+        };
+        let fields = forces::PostFields {
+            tau_xx,
+            tau_xy,
+            tau_yy,
+            nu_t,
+        };
+        forces::evaluate_then(&self.params, &self.list, &self.data, &mut self.rates, fields, sps);
+        self.times.forces += t.elapsed().as_secs_f64();
     }
 
-    /// Δt for the next step from the last evaluation.
-    fn next_dt(&self) -> Real {
+    /// One pass over all particles after a step: the first broken particle (if any), the
+    /// Δt bound, and the speed and acceleration bounds for the next neighbour-list check.
+    fn scan(&self) -> Scan {
+        let p = &self.particles;
+        let rho0 = self.config.rho0;
+        let band = self.config.density_band;
+        let b = self.bounds;
         let h = self.config.h;
         let eos = &self.eos;
-        let bound = (0..self.particles.len())
+        let rates = &self.rates;
+        (0..p.len())
             .into_par_iter()
-            .filter(|&i| self.particles.kind[i] == ParticleKind::Fluid)
+            .with_min_len(crate::neighbours::CHUNK)
             .map(|i| {
-                let r = &self.rates[i];
-                timestep::particle_bound(
-                    h,
-                    r.ax,
-                    r.ay,
-                    eos.sound_speed(self.particles.rho[i]),
-                    r.mu_max,
-                )
+                let fluid = p.kind[i] == ParticleKind::Fluid;
+                let finite = p.x[i].is_finite()
+                    && p.y[i].is_finite()
+                    && p.u[i].is_finite()
+                    && p.v[i].is_finite()
+                    && p.rho[i].is_finite();
+                let broken = !finite
+                    || (p.rho[i] / rho0 - 1.0).abs() > band
+                    || (fluid && (p.y[i] < b.y_min || p.x[i] < b.x[0] || p.x[i] > b.x[1]));
+                let r = &rates[i];
+                if !fluid {
+                    return Scan {
+                        broken: if broken { i } else { usize::MAX },
+                        ..Scan::EMPTY
+                    };
+                }
+                Scan {
+                    broken: if broken { i } else { usize::MAX },
+                    dt_bound: timestep::particle_bound(h, r.ax, r.ay, eos.sound_speed(p.rho[i]), r.mu_max),
+                    nu_t_max: p.nu_t[i],
+                    speed2_max: p.u[i] * p.u[i] + p.v[i] * p.v[i],
+                    accel2_max: r.ax * r.ax + r.ay * r.ay,
+                }
             })
-            .reduce(|| Real::INFINITY, Real::min);
-        let nu_t_max = self
-            .particles
-            .nu_t
-            .par_iter()
-            .cloned()
-            .reduce(|| 0.0, Real::max);
+            .reduce(|| Scan::EMPTY, Scan::merge)
+    }
+
+    /// Δt for the next step and the motion bounds, from a scan.
+    fn apply_scan(&mut self, s: &Scan) {
         let nu = if self.params.laminar {
             self.config.nu
         } else {
             0.0
-        } + nu_t_max;
-        (self.config.cfl * bound).min(timestep::viscous_bound(h, nu))
+        } + s.nu_t_max;
+        self.dt = (self.config.cfl * s.dt_bound).min(timestep::viscous_bound(self.config.h, nu));
+        self.motion_bounds = (s.speed2_max.sqrt(), s.accel2_max.sqrt());
     }
 
     /// One predictor-corrector step.
@@ -421,10 +460,9 @@ impl Solver {
             &self.saved,
             &self.rates,
             0.5 * dt,
-            self.config.rho0,
+            &self.eos,
             self.periodic,
         );
-        self.update_pressure();
         self.times.integrate += t.elapsed().as_secs_f64();
         self.evaluate();
         let t = Instant::now();
@@ -433,7 +471,7 @@ impl Solver {
             &self.saved,
             &self.rates,
             dt,
-            self.config.rho0,
+            &self.eos,
             self.periodic,
         );
         self.times.integrate += t.elapsed().as_secs_f64();
@@ -445,11 +483,11 @@ impl Solver {
             self.apply_filter();
         }
         let t = Instant::now();
-        self.update_pressure();
-        self.times.integrate += t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        self.check_state()?;
-        self.dt = self.next_dt();
+        let scan = self.scan();
+        if scan.broken != usize::MAX {
+            return Err(self.instability(scan.broken));
+        }
+        self.apply_scan(&scan);
         self.times.checks += t.elapsed().as_secs_f64();
         if !(self.dt >= self.config.dt_min) {
             return Err(CoreError::Instability {
@@ -489,27 +527,18 @@ impl Solver {
                 *rho = self.filtered[i];
             }
         }
+        self.update_pressure();
         self.times.filter += t.elapsed().as_secs_f64();
     }
 
-    /// Blow-up detection: non-finite values, density out of band, escape through a wall.
-    fn check_state(&self) -> Result<(), CoreError> {
+    /// The error for broken particle i: non-finite values, density out of band, or
+    /// escape through a wall.
+    fn instability(&self, i: usize) -> CoreError {
         let p = &self.particles;
         let rho0 = self.config.rho0;
         let band = self.config.density_band;
         let b = self.bounds;
-        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-            let finite = p.x[i].is_finite()
-                && p.y[i].is_finite()
-                && p.u[i].is_finite()
-                && p.v[i].is_finite()
-                && p.rho[i].is_finite();
-            !finite
-                || (p.rho[i] / rho0 - 1.0).abs() > band
-                || (p.kind[i] == ParticleKind::Fluid
-                    && (p.y[i] < b.y_min || p.x[i] < b.x[0] || p.x[i] > b.x[1]))
-        });
-        if let Some(i) = bad {
+        {
             let (field, value, hint) = if !p.u[i].is_finite() || !p.v[i].is_finite() {
                 (
                     "velocity",
@@ -535,16 +564,15 @@ impl Solver {
                     "lower numerics.cfl, raise fluid.sound_speed, or add numerics.wall_layers",
                 )
             };
-            return Err(CoreError::Instability {
+            CoreError::Instability {
                 time: self.time,
                 step: self.steps,
                 particle: p.id[i] as u64,
                 field: field.into(),
                 value,
                 hint: hint.into(),
-            });
+            }
         }
-        Ok(())
     }
 
     /// Steps until `time ≥ t_target` (the last step is not shortened, so the final time

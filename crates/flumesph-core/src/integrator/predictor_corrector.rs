@@ -2,9 +2,11 @@
 //! predict   φ^{n+½} = φⁿ + (Δt/2) (dφ/dt)ⁿ
 //! correct   φ^{n+½} = φⁿ + (Δt/2) (dφ/dt)^{n+½},  then  φ^{n+1} = 2φ^{n+½} − φⁿ = φⁿ + Δt (dφ/dt)^{n+½}.
 //! Wall particles update ρ only (clamped to ρ ≥ ρ₀, see boundary/dynamic.rs).
+//! The pressure P(ρ) of the EOS is updated in the same pass.
 use rayon::prelude::*;
 
 use crate::boundary::dynamic::clamp_density;
+use crate::eos::Eos;
 use crate::forces::Rates;
 use crate::neighbours::Periodic;
 use crate::state::{ParticleKind, Particles};
@@ -35,15 +37,16 @@ impl Saved {
     }
 }
 
-/// φ = φⁿ + θ (dφ/dt): θ = Δt/2 for the predictor, Δt for the final update.
+/// φ = φⁿ + θ (dφ/dt): θ = Δt/2 for the predictor, Δt for the final update; then P(ρ).
 pub fn advance(
     p: &mut Particles,
     saved: &Saved,
     rates: &[Rates],
     theta: Real,
-    rho0: Real,
+    eos: &Eos,
     periodic: Periodic,
 ) {
+    let rho0 = eos.rho0;
     let chunk = crate::neighbours::CHUNK;
     let Particles {
         x,
@@ -51,6 +54,7 @@ pub fn advance(
         u,
         v,
         rho,
+        p: pressure,
         kind,
         ..
     } = p;
@@ -59,8 +63,9 @@ pub fn advance(
         .zip(u.par_chunks_mut(chunk))
         .zip(v.par_chunks_mut(chunk))
         .zip(rho.par_chunks_mut(chunk))
+        .zip(pressure.par_chunks_mut(chunk))
         .enumerate()
-        .for_each(|(ci, ((((x, y), u), v), rho))| {
+        .for_each(|(ci, (((((x, y), u), v), rho), pressure))| {
             let base = ci * chunk;
             for k in 0..x.len() {
                 let i = base + k;
@@ -75,6 +80,7 @@ pub fn advance(
                 } else {
                     rho[k] = clamp_density(rho_new, rho0);
                 }
+                pressure[k] = eos.pressure(rho[k]);
             }
         });
 }
