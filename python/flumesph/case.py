@@ -225,6 +225,48 @@ class Case:
         g = self["domain.gravity"]
         return g * math.sin(theta), -g * math.cos(theta)
 
+    @property
+    def datum(self) -> float:
+        """y₀, m: the level above which water depth and depth-averaged velocity are
+        measured (h_d − bed.datum_below_top over a sphere bed, the flume bed otherwise)."""
+        if self["domain.kind"] == "flume" and self["bed.drag"]:
+            return max(0.0, self["bed.roughness_height"] - self["bed.datum_below_top"])
+        return 0.0
+
+    def relaxation_time(self) -> float | None:
+        """T = U/(2 g S₀), s: e-folding time of the depth-averaged velocity in the bulk
+        momentum balance dU/dt = g S₀ − τ_b/(ρH) with τ_b ∝ U² (None without a slope).
+        U is the initial uniform velocity, or the column model's U."""
+        slope, g = self["domain.slope"], self["domain.gravity"]
+        if self["domain.kind"] != "flume" or slope <= 0 or g <= 0:
+            return None
+        v = self["initial.velocity"]
+        if isinstance(v, float) and v != 0:
+            u = abs(v)
+        else:
+            from .column import solve_case
+
+            try:
+                u = solve_case(self, n=400).depth_averaged_velocity_ms
+            except (ValueError, RuntimeError):
+                return None
+        return u / (2 * g * slope)
+
+    @property
+    def statistics_start(self) -> float:
+        """The resolved start of the statistics window, s (see statistics.start)."""
+        v = self["statistics.start"]
+        t_end = self["time.t_end"]
+        if v != "auto":
+            return float(v)
+        if self["initial.velocity"] == "column":
+            T = self.relaxation_time()
+            if T is not None:
+                return min(3 * T, 0.5 * t_end)
+        if t_end >= 40.0:
+            return t_end - 20.0
+        return 0.5 * t_end
+
     def expected_speed(self) -> float:
         """A scale of the flow speed, to check c₀ against (m/s)."""
         kind = self["domain.kind"]
@@ -287,6 +329,11 @@ class Case:
                 raise CaseError(
                     f"bed.roughness_height ({v['bed.roughness_height']:g} m) must not exceed bed.sphere_diameter ({v['bed.sphere_diameter']:g} m): the sphere tops sit at h_d"
                 )
+        if v["initial.velocity"] == "column":
+            if kind != "flume":
+                raise CaseError(f'initial.velocity ("column") needs domain.kind = "flume", not "{kind}"')
+            if self.gravity_vector()[0] + v["body_force.x"] <= 0:
+                raise CaseError('initial.velocity ("column") needs a downstream forcing: a positive domain.slope or body_force.x')
         if v["initial.velocity"] == "profile":
             ys, us = v["initial.profile_y"], v["initial.profile_u"]
             if len(ys) < 2 or len(ys) != len(us):

@@ -5,6 +5,7 @@
     flumesph report DIR
     flumesph validate [--quick]
     flumesph bench [--case CASE] [--steps N]
+    flumesph column CASE [--set KEY=VALUE ...] [--points N]
 
 Exit status: 0 success, 2 bad input (case, arguments, run directory), 3 blow-up,
 130 interrupted (Ctrl-C / SIGTERM), 1 anything unexpected.
@@ -55,6 +56,10 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--resume", action="store_true", help="continue from the run directory's last checkpoint")
     r.add_argument("--force", action="store_true", help="overwrite an existing run directory")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    c = sub.add_parser("column", help="the steady 1D column-model profile of a flume case, as JSON")
+    c.add_argument("case")
+    c.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
+    c.add_argument("--points", type=int, default=101, help="profile points in the JSON (default 101)")
     rep = sub.add_parser("report", help="write DIR/report/index.html")
     rep.add_argument("dir")
     v = sub.add_parser("validate", help="run the validation set and print the table")
@@ -123,6 +128,43 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_column(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .case import Case
+    from .column import solve_case
+
+    case = Case.load(args.case)
+    if args.sets:
+        case = case.with_overrides(parse_sets(args.sets))
+    if args.points < 2:
+        raise CaseError(f"--points ({args.points}) must be at least 2")
+    try:
+        sol = solve_case(case)
+    except ValueError as e:
+        raise CaseError(str(e)) from None
+    y = np.linspace(0.0, sol.y_m[-1], args.points)
+    out = {
+        "case": case.name,
+        "depth_averaged_velocity_ms": sol.depth_averaged_velocity_ms,
+        "surface_velocity_ms": sol.surface_velocity_ms,
+        "datum_m": sol.datum_m,
+        "depth_m": float(sol.y_m[-1]),
+        "water_depth_mm": 1e3 * (float(sol.y_m[-1]) - sol.datum_m),
+        "bed_shear_stress_pa": float(np.interp(case["bed.roughness_height"] if case["bed.drag"] else 0.0, sol.y_m, sol.tau_pa)),
+        "y_m": y.tolist(),
+        "u_ms": np.interp(y, sol.y_m, sol.u_ms).tolist(),
+        "tau_pa": np.interp(y, sol.y_m, sol.tau_pa).tolist(),
+        "nu_t_m2s": np.interp(y, sol.y_m, sol.nu_t_m2s).tolist(),
+    }
+    ref = case["reference.mean_velocity"]
+    if ref > 0:
+        out["reference_velocity_ms"] = ref
+        out["velocity_error_pct"] = 100.0 * (sol.depth_averaged_velocity_ms / ref - 1.0)
+    print(json.dumps(out, indent=1))
+    return 0
+
+
 def _not_yet(what: str, issue: int):
     def run(_: argparse.Namespace) -> int:
         print(f"error: flumesph {what} is not implemented yet (issue #{issue})", file=sys.stderr)
@@ -137,6 +179,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "presets": _cmd_presets,
         "run": _cmd_run,
         "bench": _cmd_bench,
+        "column": _cmd_column,
         "report": _not_yet("report", 4),
         "validate": _not_yet("validate", 4),
     }

@@ -99,7 +99,9 @@ class TimeSeries:
         ("time_s", "time_s"),
         ("steps", "steps"),
         ("dt_s", "dt_s"),
-        ("depth_averaged_velocity_ms", "mean_u_ms"),
+        ("depth_averaged_velocity_ms", "depth_averaged_velocity_ms"),
+        ("surface_elevation_m", "surface_elevation_m"),
+        ("mean_u_ms", "mean_u_ms"),
         ("kinetic_energy_j", "kinetic_energy_j"),
         ("max_speed_ms", "max_speed_ms"),
         ("total_mass_kg", "total_mass_kg"),
@@ -121,3 +123,16 @@ class TimeSeries:
         head = ",".join(c for c, _ in self.COLUMNS)
         lines = [head] + [",".join(repr(v) if isinstance(v, float) else str(v) for v in r) for r in self.rows]
         return "\n".join(lines) + "\n"
+
+
+PROFILE_COLUMNS = ("y_m", "u_ms", "v_ms", "u_rms_ms", "v_rms_ms", "tau_pa", "nu_t_m2s", "column_u_ms")
+
+
+def profiles_csv(prof: Mapping[str, Any]) -> str:
+    """Time-averaged profiles as CSV (unit in each column name); empty cells for NaN."""
+    cols = [c for c in PROFILE_COLUMNS if c in prof]
+    lines = [",".join(cols)]
+    for i in range(len(prof["y_m"])):
+        vals = [prof[c][i] for c in cols]
+        lines.append(",".join("" if v != v else repr(float(v)) for v in vals))
+    return "\n".join(lines) + "\n"

@@ -1,8 +1,12 @@
 """Built-in cases. Each is a partial case dict on top of the schema defaults."""
 from __future__ import annotations
 
+import csv
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
+
+DATA = Path(__file__).resolve().parent / "data"
 
 
 @dataclass(frozen=True)
@@ -66,3 +70,59 @@ PRESETS: dict[str, Preset] = {
         },
     ),
 }
+
+
+def _read_table(name: str) -> list[dict[str, str]]:
+    with open(DATA / name, encoding="utf-8") as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+TABLE1 = {int(r["condition"]): r for r in _read_table("table1_flow_conditions.csv")}
+TABLE2 = {int(r["condition"]): r for r in _read_table("table2_water_surface.csv")}
+
+SPHERE_DIAMETER = 0.025  # m
+# The drag normalisation b (bed.unit_width) for all eight conditions together: with the
+# paper's b = 1 m the 1D column model (same closure and drag as the SPH) gives U 10-28 %
+# above Table 1 for every condition (+28, +18, +26, +10, +24, +26, +22, +16 %); the
+# laboratory flume's width, 0.46 m, gives -6 … +8 % (mean +3 %). One global value, the
+# flume's own width, not a per-condition fit (docs/validation.md).
+UNIT_WIDTH = 0.46  # m
+DATUM_BELOW_TOP = 0.004  # m: the measurement datum y₀ is 4 mm below the sphere tops
+
+
+def condition(n: int) -> Preset:
+    """Laboratory condition n of the paper's Table 1 (physics.md section 2)."""
+    r = TABLE1[n]
+    h_w = float(r["depth_mm"]) * 1e-3
+    hd = (0.4 if n <= 5 else 0.32) * SPHERE_DIAMETER
+    depth = h_w + hd - DATUM_BELOW_TOP  # total SPH depth H above the flume bed
+    U = float(r["mean_velocity_ms"])
+    reference = {
+        "mean_velocity": U,
+        "depth": float(TABLE2[n]["measured_depth_mm"]) * 1e-3 if n in TABLE2 else h_w,
+        "shear_velocity": float(r["shear_velocity_ms"]),
+        "hydraulic_roughness": float(r["hydraulic_roughness_mm"]) * 1e-3,
+    }
+    if n in TABLE2:
+        reference["surface_sigma"] = float(TABLE2[n]["measured_sigma_mm"]) * 1e-3
+    return Preset(
+        f"Laboratory condition {n} (Table 1): h_w = {h_w * 1e3:g} mm, S₀ = {r['bed_slope']}, U = {U:g} m/s; "
+        f"spheres D = 25 mm, h_d = {hd * 1e3:g} mm, mixing-length SPS, bed drag.",
+        {
+            "name": f"condition-{n}",
+            "domain": {"kind": "flume", "length": 0.2, "depth": round(depth, 9), "slope": float(r["bed_slope"])},
+            "fluid": {"viscosity": 1.0e-6, "sound_speed": 60.0},
+            "numerics": {"dx": 0.0015, "h_over_dx": 1.5, "kernel": "cubic-spline", "cfl": 0.15, "xsph_epsilon": 0.0, "density_filter": "mls", "filter_interval": 30},
+            "turbulence": {"model": "mixing-length", "kappa": 0.41, "lambda": 0.09},
+            "bed": {"drag": True, "sphere_diameter": SPHERE_DIAMETER, "roughness_height": round(hd, 9), "drag_coefficient": 0.8, "unit_width": UNIT_WIDTH, "datum_below_top": DATUM_BELOW_TOP},
+            "initial": {"velocity": U},
+            "time": {"t_end": 120.0},
+            "statistics": {"start": "auto"},
+            "reference": reference,
+            "output": {"snapshot_interval": 1.0, "timeseries_interval": 0.05},
+        },
+    )
+
+
+for _n in sorted(TABLE1):
+    PRESETS[f"condition-{_n}"] = condition(_n)

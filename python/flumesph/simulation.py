@@ -14,7 +14,8 @@ import numpy as np
 from . import _core
 from .case import Case
 from .errors import InstabilityError, OutputError
-from .output import TimeSeries, pvd_text, vtp_bytes, write_atomic, write_json
+from .statistics import FlumeStatistics
+from .output import TimeSeries, profiles_csv, pvd_text, vtp_bytes, write_atomic, write_json
 
 PRECISION = "f64"
 
@@ -85,6 +86,11 @@ def core_initial(case: Case) -> dict[str, Any]:
     v = case["initial.velocity"]
     if v == "rest":
         return {"kind": "rest"}
+    if v == "column":
+        from .column import solve_case
+
+        col = solve_case(case)
+        return {"kind": "profile", "y": col.y_m.tolist(), "u": col.u_ms.tolist()}
     if v == "profile":
         return {"kind": "profile", "y": case["initial.profile_y"], "u": case["initial.profile_u"]}
     return {"kind": "uniform", "u": float(v)}
@@ -102,6 +108,8 @@ class Simulation:
         self.status = "created"
         self.wall_time_s = 0.0
         self._snapshots: list[tuple[float, str]] = []
+        self.statistics = FlumeStatistics(case) if case["domain.kind"] == "flume" else None
+        self._column: Any = None
         if self.out is not None:
             self._prepare_out(force)
 
@@ -179,14 +187,20 @@ class Simulation:
         t_end = self.case["time.t_end"]
         snap_dt = self.case["output.snapshot_interval"] or t_end / 20
         ts_dt = self.case["output.timeseries_interval"] or t_end / 500
-        next_snap, next_ts = self.time, self.time
+        stat_dt = self.case["statistics.interval"]
+        next_snap, next_ts, next_stat = self.time, self.time, self.time if self.statistics is not None else math.inf
         bar = _progress_bar(t_end, self.time) if progress else None
         last_flush = _time.perf_counter()
         self.status = "running"
         try:
             while True:
+                if self.time >= next_stat:
+                    assert self.statistics is not None
+                    self.statistics.sample(self)
+                    while next_stat <= self.time:
+                        next_stat += stat_dt
                 if self.time >= next_ts:
-                    self.timeseries.add(self.diagnostics())
+                    self._timeseries_row()
                     while next_ts <= self.time:
                         next_ts += ts_dt
                 if self.time >= next_snap:
@@ -200,7 +214,7 @@ class Simulation:
                     bar.refresh()
                 if self.time >= t_end:
                     break
-                self.advance_to(min(next_snap, next_ts, t_end))
+                self.advance_to(min(next_snap, next_ts, next_stat, t_end))
                 if self.out is not None and _time.perf_counter() - last_flush > 10.0:
                     self._write_tables()
                     last_flush = _time.perf_counter()
@@ -222,6 +236,35 @@ class Simulation:
         return self.summary
 
     # outputs ----------------------------------------------------------------------------
+    def _timeseries_row(self) -> None:
+        diag = dict(self.diagnostics())
+        if self.statistics is not None:
+            diag["depth_averaged_velocity_ms"], diag["surface_elevation_m"] = self.statistics.measure(self.particles())
+        else:
+            diag["depth_averaged_velocity_ms"], diag["surface_elevation_m"] = diag["mean_u_ms"], float("nan")
+        self.timeseries.add(diag)
+
+    def profiles(self) -> dict[str, np.ndarray] | None:
+        """Time-averaged profiles over the statistics window (flume), with the 1D column
+        model's u at the same heights as `column_u_ms` (NaN where it does not apply)."""
+        if self.statistics is None:
+            return None
+        prof = self.statistics.profiles()
+        if prof is None:
+            return None
+        if self._column is None:
+            from .column import solve_case
+
+            try:
+                self._column = solve_case(self.case)
+            except (ValueError, RuntimeError):
+                self._column = False
+        if self._column:
+            prof["column_u_ms"] = np.interp(prof["y_m"], self._column.y_m, self._column.u_ms, right=np.nan)
+        else:
+            prof["column_u_ms"] = np.full_like(prof["y_m"], np.nan)
+        return prof
+
     def _snapshot(self) -> None:
         if self.out is None:
             return
@@ -235,22 +278,21 @@ class Simulation:
             return
         write_atomic(self.out / "timeseries.csv", self.timeseries.csv())
         write_json(self.out / "summary.json", self.summary)
+        prof = self.profiles()
+        if prof is not None:
+            write_atomic(self.out / "profiles.csv", profiles_csv(prof))
 
     def _finish(self) -> None:
         if self.out is not None:
             if not self.timeseries.rows or self.timeseries.rows[-1][1] != self.steps:
-                self.timeseries.add(self.diagnostics())
+                self._timeseries_row()
             self._write_tables()
 
     @property
     def summary(self) -> dict[str, Any]:
         """The run's numbers (SI units in the key names); null where not computed."""
         n = self.n_fluid + self.n_wall
-        start = self.case["statistics.start"] or 0.5 * self.case["time.t_end"]
-        t = self.timeseries.column("time_s") if self.timeseries.rows else np.array([])
-        u = self.timeseries.column("depth_averaged_velocity_ms") if self.timeseries.rows else np.array([])
-        window = t >= start
-        return {
+        out: dict[str, Any] = {
             "case": self.case.name,
             "status": self.status,
             "n_fluid": self.n_fluid,
@@ -261,8 +303,8 @@ class Simulation:
             "particle_steps_per_s": n * self.steps / self.wall_time_s if self.wall_time_s > 0 else None,
             "threads": self._solver.threads,
             "precision": PRECISION,
-            "statistics_start_s": start,
-            "depth_averaged_velocity_ms": float(np.mean(u[window])) if window.any() else None,
+            "statistics_start_s": None,
+            "depth_averaged_velocity_ms": None,
             "water_depth_mm": None,
             "surface_sigma_mm": None,
             "bed_shear_stress_pa": None,
@@ -271,6 +313,24 @@ class Simulation:
             "steady_time_s": None,
             "mls_fallbacks": self._solver.mls_fallbacks,
         }
+        if self.statistics is not None:
+            out.update(self.statistics.summary())
+        else:
+            start = self.case.statistics_start
+            t = self.timeseries.column("time_s") if self.timeseries.rows else np.array([])
+            u = self.timeseries.column("depth_averaged_velocity_ms") if self.timeseries.rows else np.array([])
+            window = t >= start
+            out["statistics_start_s"] = start
+            out["depth_averaged_velocity_ms"] = float(np.mean(u[window])) if window.any() else None
+        ref_u = self.case["reference.mean_velocity"]
+        if ref_u > 0 and out["depth_averaged_velocity_ms"] is not None:
+            out["reference_velocity_ms"] = ref_u
+            out["velocity_error_pct"] = 100.0 * (out["depth_averaged_velocity_ms"] / ref_u - 1.0)
+        ref_h = self.case["reference.depth"]
+        if ref_h > 0 and out["water_depth_mm"] is not None:
+            out["reference_depth_mm"] = 1e3 * ref_h
+            out["depth_error_pct"] = 100.0 * (out["water_depth_mm"] / (1e3 * ref_h) - 1.0)
+        return out
 
 
 def _progress_bar(t_end: float, t0: float):

@@ -1,0 +1,181 @@
+"""The 1D column model: steady uniform open-channel flow in one vertical column with the
+same laminar viscosity, mixing-length eddy viscosity and sphere-bed drag as the SPH model.
+
+    0 = g_x + f_x + (1/ρ) dτ/dy − C_d l_r(y) u|u| / (Δx_d b),
+    τ/ρ = (ν + l_m(y)² |du/dy|) du/dy,     u(0) = 0 (flume bed),   τ(H) = 0 (free surface),
+
+with l_m(y) = κ y for y ≤ (λ/κ) H, λ H above (y from the flume bed, the zero-velocity level
+that the SPH model also uses), l_r the half chord of spheres of diameter D whose tops are at
+h_d, and Δx_d the particle spacing (paper form) or 1.5 mm (resolution-independent form).
+
+Solved by shooting from the surface: for a trial surface velocity u_s, integrate τ and u
+down to the bed (du/dy from the quadratic τ/ρ = ν u' + l_m² u'|u'|, midpoint rule on a
+fine grid); u(0) grows monotonically with u_s (more drag carries more of the weight, so less
+shear remains below), so the root u(0) = 0 is bracketed and found by vectorised bisection
+(many trial u_s at once). About 0.1 s per case.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .case import Case
+
+REFERENCE_DX = 0.0015  # m, where the two drag forms coincide (crates/flumesph-core/src/bed/drag.rs)
+
+
+@dataclass(frozen=True)
+class ColumnParameters:
+    depth: float  # H, m, above the flume bed
+    gx: float  # streamwise acceleration g sinθ + f_x, m/s²
+    nu: float  # m²/s
+    turbulence: bool
+    kappa: float
+    lam: float
+    drag: bool
+    sphere_diameter: float  # m
+    roughness_height: float  # h_d, m
+    drag_coefficient: float
+    drag_length: float  # Δx_d, m
+    unit_width: float  # b, m
+    datum: float  # y0 = h_d − 4 mm, m: the depth-average is taken over [y0, H]
+
+    @classmethod
+    def from_case(cls, case: Case) -> "ColumnParameters":
+        if case["domain.kind"] != "flume":
+            raise ValueError(f"the column model needs domain.kind = \"flume\", not \"{case['domain.kind']}\"")
+        gx = case.gravity_vector()[0] + case["body_force.x"]
+        drag = bool(case["bed.drag"])
+        dx = case["numerics.dx"]
+        return cls(
+            # the depth the SPH geometry lays out: a whole number of particle spacings
+            depth=max(1, round(case["domain.depth"] / dx)) * dx,
+            gx=gx,
+            nu=case["fluid.viscosity"] if case["numerics.viscosity"] == "laminar" else 0.0,
+            turbulence=case["turbulence.model"] == "mixing-length",
+            kappa=case["turbulence.kappa"],
+            lam=case["turbulence.lambda"],
+            drag=drag,
+            sphere_diameter=case["bed.sphere_diameter"],
+            roughness_height=case["bed.roughness_height"],
+            drag_coefficient=case["bed.drag_coefficient"],
+            drag_length=REFERENCE_DX if case["bed.drag_form"] == "resolution-independent" else case["numerics.dx"],
+            unit_width=case["bed.unit_width"],
+            datum=case.datum if drag else 0.0,
+        )
+
+
+@dataclass(frozen=True)
+class ColumnSolution:
+    y_m: np.ndarray
+    u_ms: np.ndarray
+    tau_pa: np.ndarray  # total shear stress ρ(ν + ν_t) du/dy, for ρ = 1000 kg/m³ scaled by rho
+    nu_t_m2s: np.ndarray
+    depth_averaged_velocity_ms: float  # mean of u over [datum, H]
+    datum_m: float
+    surface_velocity_ms: float
+
+    def to_dict(self) -> dict:
+        return {
+            "depth_averaged_velocity_ms": self.depth_averaged_velocity_ms,
+            "surface_velocity_ms": self.surface_velocity_ms,
+            "datum_m": self.datum_m,
+            "depth_m": float(self.y_m[-1]),
+            "y_m": self.y_m.tolist(),
+            "u_ms": self.u_ms.tolist(),
+            "tau_pa": self.tau_pa.tolist(),
+            "nu_t_m2s": self.nu_t_m2s.tolist(),
+        }
+
+
+def half_chord(y: np.ndarray, r: float, h_d: float) -> np.ndarray:
+    z = y + r - h_d
+    s = np.clip(r * r - z * z, 0.0, None)
+    return np.where((y >= 0.0) & (y <= h_d), np.sqrt(s), 0.0)
+
+
+def mixing_length(y: np.ndarray, depth: float, kappa: float, lam: float) -> np.ndarray:
+    return np.where(y <= 0.0, 0.0, np.where(y <= (lam / kappa) * depth, kappa * y, lam * depth))
+
+
+def _shear_rate(tau: np.ndarray, nu: float, lm2: np.ndarray | float) -> np.ndarray:
+    """u' from τ/ρ = ν u' + l_m² u'|u'| (odd in τ)."""
+    a = np.abs(tau)
+    lm2 = np.asarray(lm2, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        turb = (np.sqrt(nu * nu + 4.0 * lm2 * a) - nu) / (2.0 * lm2)
+    lam = a / nu if nu > 0 else np.full_like(a, np.inf)
+    rate = np.where(lm2 > 0, turb, lam)
+    return np.sign(tau) * rate
+
+
+def solve(params: ColumnParameters, n: int = 2000, rho: float = 1000.0) -> ColumnSolution:
+    """Steady profile u(y) on n intervals of [0, H]."""
+    p = params
+    if p.nu <= 0 and not p.turbulence:
+        raise ValueError("the column model needs a laminar viscosity or the mixing-length closure")
+    if p.gx <= 0:
+        raise ValueError(f"the column model needs a positive streamwise forcing (slope or body force), got {p.gx:g} m/s²")
+    H = p.depth
+    y = np.linspace(0.0, H, n + 1)
+    dy = H / n
+    ym = y[:-1] + 0.5 * dy  # midpoints
+    lm2_nodes = mixing_length(y, H, p.kappa, p.lam) ** 2 if p.turbulence else np.zeros_like(y)
+    lm2_mid = mixing_length(ym, H, p.kappa, p.lam) ** 2 if p.turbulence else np.zeros_like(ym)
+    cdrag_nodes = p.drag_coefficient * half_chord(y, 0.5 * p.sphere_diameter, p.roughness_height) / (p.drag_length * p.unit_width) if p.drag else np.zeros_like(y)
+    cdrag_mid = p.drag_coefficient * half_chord(ym, 0.5 * p.sphere_diameter, p.roughness_height) / (p.drag_length * p.unit_width) if p.drag else np.zeros_like(ym)
+
+    def shoot(us: np.ndarray, keep: bool = False):
+        """Integrate from the surface down for each trial surface velocity; returns u(0)."""
+        u = us.astype(float).copy()
+        tau = np.zeros_like(u)  # τ/ρ
+        us_rows = [u.copy()] if keep else None
+        taus = [tau.copy()] if keep else None
+        for k in range(n, 0, -1):
+            # midpoint step from node k down to node k−1
+            s = p.gx - cdrag_nodes[k] * u * np.abs(u)
+            rate = _shear_rate(tau, p.nu, lm2_nodes[k])
+            u_half = u - 0.5 * dy * rate
+            tau_half = tau + 0.5 * dy * s
+            s_half = p.gx - cdrag_mid[k - 1] * u_half * np.abs(u_half)
+            rate_half = _shear_rate(tau_half, p.nu, lm2_mid[k - 1])
+            u = u - dy * rate_half
+            tau = tau + dy * s_half
+            if keep:
+                us_rows.append(u.copy())
+                taus.append(tau.copy())
+        if keep:
+            return u, np.array(us_rows[::-1]), np.array(taus[::-1])
+        return u
+
+    lo, hi = 0.0, max(1.0, 10.0 * math.sqrt(p.gx * H))
+    while shoot(np.array([hi]))[0] <= 0.0:
+        hi *= 4.0
+        if hi > 1e6:
+            raise RuntimeError("column model: no surface velocity brackets u(0) = 0")
+    for _ in range(4):
+        trial = np.linspace(lo, hi, 33)
+        u0 = shoot(trial)
+        i = int(np.searchsorted(u0, 0.0))  # first trial with u(0) ≥ 0
+        i = min(max(i, 1), len(trial) - 1)
+        lo, hi = trial[i - 1], trial[i]
+    # final: linear interpolation between the bracket ends
+    u_lo, u_hi = shoot(np.array([lo, hi]))
+    us = lo - u_lo * (hi - lo) / (u_hi - u_lo) if u_hi != u_lo else 0.5 * (lo + hi)
+    _, rows, taus = shoot(np.array([us]), keep=True)
+    u = rows[:, 0]
+    tau = taus[:, 0]
+    u = u - u[0] * (1.0 - y / H)  # remove the residual bed velocity (≪ 1e-6 m/s)
+    rate = _shear_rate(tau, p.nu, lm2_nodes)
+    nu_t = lm2_nodes * np.abs(rate)
+    band = y >= p.datum
+    yb, ub = y[band], u[band]
+    # trapezoidal mean over [datum, H] (the datum is on the grid to within dy)
+    u_mean = float(np.sum(0.5 * (ub[1:] + ub[:-1]) * np.diff(yb)) / (yb[-1] - yb[0]))
+    return ColumnSolution(y, u, rho * tau, nu_t, u_mean, p.datum, float(u[-1]))
+
+
+def solve_case(case: Case, n: int = 2000) -> ColumnSolution:
+    return solve(ColumnParameters.from_case(case), n=n, rho=case["fluid.density"])

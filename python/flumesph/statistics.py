@@ -1,0 +1,176 @@
+"""Flume statistics gathered during a run (vectorised NumPy on the particle arrays and the
+core's Shepard probe; the Python layer never loops over particles).
+
+Every `statistics.interval` of simulated time:
+- the depth-averaged velocity: the mean u of the fluid particles above the datum y₀ (each
+  particle stands for the same volume Δx², so this is the average over [y₀, surface]);
+- the surface elevation: per x-bin of width 2h, the highest fluid particle plus Δx/2 (its
+  own half cell), averaged over the bins (the same estimate the mixing-length closure uses
+  for the column depth; the ∇·r gauges of the analysis refine it).
+Inside the statistics window (t ≥ statistics.start), also a grid of probe points
+(`statistics.profile_columns` x positions × heights every Δx/2): running sums of u, u², v,
+v², τ_xy (total) and ν_t at each point, from which time-averaged profiles (then averaged
+over x, the flow being uniform) and turbulence intensities follow.
+"""
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from .simulation import Simulation
+
+KAPPA = 0.41
+LOG_LAW_CONSTANT = 8.5
+
+
+def log_law(y: np.ndarray, u_star: float, ks: float) -> np.ndarray:
+    """Rough-bed log law U = u* (ln(y/k_s)/κ + 8.5) (paper Eq. 11), y above the datum."""
+    return u_star * (np.log(y / ks) / KAPPA + LOG_LAW_CONSTANT)
+
+
+def fit_ks(y: np.ndarray, u: np.ndarray, u_star: float) -> float:
+    """k_s (m) of the log law that fits u(y) in least squares on ln k_s (closed form)."""
+    return float(np.exp(np.mean(np.log(y) - KAPPA * (u / u_star - LOG_LAW_CONSTANT))))
+
+
+def msep(u: np.ndarray, u_ref: np.ndarray) -> float:
+    """Mean square error percentage 100·mean(((u − u_ref)/u_ref)²) (physics.md section 3)."""
+    return float(100.0 * np.mean(((u - u_ref) / u_ref) ** 2))
+
+
+def steady_time(t: np.ndarray, u: np.ndarray, window: float, tolerance: float) -> float | None:
+    """The paper's steady-state rule: the first time t at which every sample of the
+    depth-averaged velocity in [t − window, t] lies within ±tolerance of their mean."""
+    if len(t) < 2 or t[-1] - t[0] < window:
+        return None
+    j0 = 0
+    for j in range(len(t)):
+        while t[j] - t[j0] > window:
+            j0 += 1
+        if t[j] - t[0] < window:
+            continue
+        seg = u[j0 : j + 1]
+        m = seg.mean()
+        if m != 0 and np.max(np.abs(seg - m)) <= tolerance * abs(m):
+            return float(t[j])
+    return None
+
+
+class FlumeStatistics:
+    def __init__(self, case) -> None:
+        self.case = case
+        self.dx = case["numerics.dx"]
+        self.datum = case.datum
+        self.length = case["domain.length"]
+        self.bin_width = 2 * case.h
+        self.nbins = max(1, int(math.floor(self.length / self.bin_width)))
+        self.start = case.statistics_start
+        H = case["domain.depth"]
+        nx = case["statistics.profile_columns"]
+        self.px = (np.arange(nx) + 0.5) * self.length / nx
+        self.py = np.arange(1, int(math.ceil(1.25 * H / (0.5 * self.dx))) + 1) * 0.5 * self.dx
+        self.t: list[float] = []
+        self.u_da: list[float] = []
+        self.surface: list[float] = []
+        shape = (len(self.py), len(self.px))
+        self.n = np.zeros(shape)
+        self.sums = {k: np.zeros(shape) for k in ("u", "u2", "v", "v2", "tau", "nu_t")}
+        self.samples = 0
+
+    def measure(self, p: dict[str, np.ndarray]) -> tuple[float, float]:
+        """(depth-averaged velocity above the datum, m/s; mean surface elevation, m)."""
+        fluid = ~p["is_wall"].astype(bool)
+        x, y, u = p["x"][fluid], p["y"][fluid], p["u"][fluid]
+        above = y >= self.datum
+        u_da = float(u[above].mean()) if above.any() else float("nan")
+        b = np.clip((np.mod(x, self.length) / self.bin_width).astype(int), 0, self.nbins - 1)
+        top = np.full(self.nbins, -np.inf)
+        np.maximum.at(top, b, y)
+        top = top[np.isfinite(top)]
+        surface = float(top.mean() + 0.5 * self.dx) if top.size else float("nan")
+        return u_da, surface
+
+    def sample(self, sim: "Simulation") -> dict[str, float]:
+        u_da, surface = self.measure(sim.particles())
+        t = sim.time
+        self.t.append(t)
+        self.u_da.append(u_da)
+        self.surface.append(surface)
+        if t >= self.start:
+            X, Y = np.meshgrid(self.px, self.py)
+            q = sim.probe(X.ravel(), Y.ravel())
+            ok = (q["shepard"] > 0.5) & np.isfinite(q["u"])
+            okr = ok.reshape(X.shape)
+            self.n += okr
+            for key, val in (("u", q["u"]), ("u2", q["u"] ** 2), ("v", q["v"]), ("v2", q["v"] ** 2), ("tau", q["tau_xy"]), ("nu_t", q["nu_t"])):
+                self.sums[key] += np.where(ok, val, 0.0).reshape(X.shape)
+            self.samples += 1
+        return {"depth_averaged_velocity_ms": u_da, "surface_elevation_m": surface}
+
+    # results ------------------------------------------------------------------------
+    def window(self) -> np.ndarray:
+        return np.asarray(self.t) >= self.start
+
+    def profiles(self) -> dict[str, np.ndarray] | None:
+        """Time-averaged, x-averaged profiles at heights y_m (m above the flume bed); NaN
+        where a height was outside the water in fewer than half of the samples."""
+        if self.samples == 0:
+            return None
+        n = self.n
+        with np.errstate(invalid="ignore", divide="ignore"):
+            mean = {k: s / n for k, s in self.sums.items()}
+            u_rms = np.sqrt(np.clip(mean["u2"] - mean["u"] ** 2, 0.0, None))
+            v_rms = np.sqrt(np.clip(mean["v2"] - mean["v"] ** 2, 0.0, None))
+        wet = n >= 0.5 * self.samples
+        xavg = lambda a: np.array([np.mean(r[w]) if w.all() else np.nan for r, w in zip(a, wet)])  # noqa: E731
+        return {
+            "y_m": self.py.copy(),
+            "u_ms": xavg(mean["u"]),
+            "v_ms": xavg(mean["v"]),
+            "u_rms_ms": xavg(u_rms),
+            "v_rms_ms": xavg(v_rms),
+            "tau_pa": xavg(mean["tau"]),
+            "nu_t_m2s": xavg(mean["nu_t"]),
+        }
+
+    def summary(self) -> dict[str, Any]:
+        case = self.case
+        t, u_da, surf = np.asarray(self.t), np.asarray(self.u_da), np.asarray(self.surface)
+        w = self.window()
+        out: dict[str, Any] = {
+            "statistics_start_s": self.start,
+            "statistics_samples": int(w.sum()),
+            "depth_averaged_velocity_ms": float(np.mean(u_da[w])) if w.any() else None,
+            "water_depth_mm": float(1e3 * (np.mean(surf[w]) - self.datum)) if w.any() else None,
+            "bed_shear_stress_pa": None,
+            "fitted_ks_mm": None,
+            "velocity_msep_pct": None,
+            "steady_time_s": steady_time(t, u_da, case["statistics.steady_window"], case["statistics.steady_tolerance"]),
+        }
+        prof = self.profiles()
+        if prof is None:
+            return out
+        y, u, tau = prof["y_m"], prof["u_ms"], prof["tau_pa"]
+        hd = case["bed.roughness_height"] if case["bed.drag"] else 0.0
+        good = np.isfinite(tau)
+        if good.sum() >= 2:
+            out["bed_shear_stress_pa"] = float(np.interp(hd, y[good], tau[good]))
+        # log law above the roughness tops, below the surface region, y from the datum
+        surface = float(np.mean(surf[w]))
+        sel = np.isfinite(u) & (y > hd + self.dx) & (y < surface - 2 * self.dx) & (u > 0)
+        h_w = surface - self.datum
+        g, slope = case["domain.gravity"], case["domain.slope"]
+        u_star = case["reference.shear_velocity"] or (math.sqrt(g * h_w * slope) if slope > 0 and h_w > 0 else 0.0)
+        if sel.sum() >= 3 and u_star > 0:
+            yd = y[sel] - self.datum
+            out["fitted_ks_mm"] = 1e3 * fit_ks(yd, u[sel], u_star)
+            ks = case["reference.hydraulic_roughness"]
+            if ks > 0:
+                ref = log_law(yd, u_star, ks)
+                pos = ref > 0
+                if pos.sum() >= 3:
+                    out["velocity_msep_pct"] = msep(u[sel][pos], ref[pos])
+        return out

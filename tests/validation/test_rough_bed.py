@@ -1,0 +1,52 @@
+"""Rough-bed conditions (issue 3). The quick regression runs in the default suite; the
+long validation runs against Table 1 sit behind the `slow` marker (minutes to hours:
+`make test-slow`); their measured numbers are in docs/validation.md."""
+import numpy as np
+import pytest
+
+from flumesph import Case, Simulation
+from flumesph.column import solve_case
+
+STEPS = 3000  # ≈ 0.034 s of simulated time at Δx = 3 mm
+
+
+def coarse_condition_1(**overrides):
+    return Case.preset("condition-1").with_overrides({"numerics.dx": 0.003, "initial.velocity": "column", "numerics.threads": 1, **overrides})
+
+
+def test_coarse_condition_1_holds_the_column_velocity():
+    """Started from the column profile, the depth-averaged velocity may move only as fast as
+    the flow's weight allows: |dU/dt| ≤ g S₀ ≈ 0.04 m/s², i.e. ≤ 0.4 % of U over these
+    steps, plus ≈ 0.3 % of start-up pressure waves. Measured: −0.14 %. A band of ±0.75 %
+    fails on a blow-up, a broken initial profile or forces beyond the weight of the water."""
+    case = coarse_condition_1()
+    u_col = solve_case(case).depth_averaged_velocity_ms
+    sim = Simulation(case)
+    u0, _ = sim.statistics.measure(sim.particles())
+    assert u0 == pytest.approx(u_col, rel=2e-3)  # the profile was laid out as asked
+    sim._solver.step(STEPS)
+    u1, surface = sim.statistics.measure(sim.particles())
+    assert abs(u1 / u_col - 1) < 0.0075, (u1, u_col)
+    assert surface == pytest.approx(case["domain.depth"] - 0.001, abs=0.0015)  # 45 mm laid out at Δx = 3 mm
+
+
+def test_bed_drag_slows_the_flow():
+    """Same start, same steps, with and without the sphere drag: the drag must take
+    momentum out (deterministic runs, so the difference is the drag alone). Measured
+    difference 0.15 % of U; the assertion asks for the sign and a third of that."""
+    u = {}
+    for drag in (True, False):
+        sim = Simulation(coarse_condition_1(**{"bed.drag": drag, "initial.velocity": 0.3}))
+        sim._solver.step(STEPS)
+        u[drag], _ = sim.statistics.measure(sim.particles())
+    assert u[False] - u[True] > 0.0005 * 0.3, u
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n", [1, 3, 6])
+def test_condition_reproduces_table1_velocity(n):
+    """Δx = 3 mm from the column profile, averaged after 3 relaxation times; target of the
+    issue: U within 5 % of Table 1 (about 15-40 min each on 2 cores)."""
+    case = Case.preset(f"condition-{n}").with_overrides({"numerics.dx": 0.003, "initial.velocity": "column", "time.t_end": 30.0})
+    s = Simulation(case).run()
+    assert abs(s["velocity_error_pct"]) < 5.0, s
