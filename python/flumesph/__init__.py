@@ -7,10 +7,10 @@ rough bed, and the analysis hydraulic engineers do on it.
     sim.run()
 """
 from .case import Case
-from .errors import CaseError, FlumesphError, InstabilityError, OutputError
+from .errors import CaseError, CheckpointError, FlumesphError, InstabilityError, OutputError
 from .presets import PRESETS
 from .simulation import Simulation
 
 __version__ = "0.1.0"
 
-__all__ = ["Case", "Simulation", "PRESETS", "FlumesphError", "CaseError", "InstabilityError", "OutputError", "__version__"]
+__all__ = ["Case", "Simulation", "PRESETS", "FlumesphError", "CaseError", "InstabilityError", "OutputError", "CheckpointError", "__version__"]

@@ -20,7 +20,7 @@ import tomllib
 from pathlib import Path
 from typing import Any, Sequence
 
-from .errors import CaseError, FlumesphError, InstabilityError, OutputError
+from .errors import CaseError, CheckpointError, FlumesphError, InstabilityError, OutputError
 
 EXIT_BAD_INPUT = 2
 EXIT_UNSTABLE = 3
@@ -53,7 +53,7 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("case")
     r.add_argument("--out", help="run directory (default runs/NAME)")
     r.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE", help="override a case field, e.g. numerics.dx=0.002")
-    r.add_argument("--resume", action="store_true", help="continue from the run directory's last checkpoint")
+    r.add_argument("--resume", action="store_true", help="continue from the last checkpoint of the run directory (CASE may be the directory itself); time.t_end and output intervals may be changed with --set")
     r.add_argument("--force", action="store_true", help="overwrite an existing run directory")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     c = sub.add_parser("column", help="the steady 1D column-model profile of a flume case, as JSON")
@@ -82,22 +82,73 @@ def _cmd_presets(_: argparse.Namespace) -> int:
     return 0
 
 
+# Fields that may change when a run is resumed: they do not touch the state already computed.
+RESUMABLE_CHANGES = ("time.t_end", "output.snapshot_interval", "output.timeseries_interval", "output.checkpoint_interval")
+
+
+def _resume(args: argparse.Namespace):
+    from .case import Case
+    from .simulation import Simulation
+
+    spec = Path(args.case)
+    if args.out:
+        out = Path(args.out)
+    elif spec.is_dir():
+        out = spec
+    else:
+        out = Path("runs") / Case.load(args.case).name
+    sim = Simulation.load(out)
+    stored = sim.case
+    asked = stored if spec.is_dir() and not args.out else Case.load(args.case)
+    if args.sets:
+        asked = asked.with_overrides(parse_sets(args.sets))
+    a, b = _flat(stored.to_dict()), _flat(asked.to_dict())
+    changed = sorted(k for k in a if a[k] != b.get(k) and k not in RESUMABLE_CHANGES)
+    if changed:
+        k = changed[0]
+        raise CaseError(
+            f"--resume: {out} holds a run of a different case ({k} = {a[k]!r} there, {b.get(k)!r} asked); "
+            f"only {', '.join(RESUMABLE_CHANGES)} may change on resume"
+        )
+    if asked != stored:
+        from .output import write_atomic
+
+        sim.case = asked
+        write_atomic(out / "case.toml", asked.to_toml())
+    return sim, out
+
+
+def _flat(d: dict, prefix: str = "") -> dict:
+    out: dict = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from .case import Case
     from .simulation import Simulation
 
     if args.resume:
-        raise CaseError("--resume: checkpoints are not implemented yet (issue #6); rerun the case without --resume")
-    case = Case.load(args.case)
-    if args.sets:
-        case = case.with_overrides(parse_sets(args.sets))
-    for note in case.notes:
-        print(f"note: {note}", file=sys.stderr)
-    for warning in case.warnings:
-        print(f"warning: {warning}", file=sys.stderr)
-    out = Path(args.out) if args.out else Path("runs") / case.name
-    sim = Simulation(case, out=out, force=args.force)
-    print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {case['time.t_end']:g} s -> {out}", file=sys.stderr)
+        if args.force:
+            raise CaseError("--resume and --force do not go together: --force starts the run directory afresh")
+        sim, out = _resume(args)
+        case = sim.case
+        print(f"{case.name}: resuming at t = {sim.time:.6g} s (step {sim.steps}) in {out}, to t = {case['time.t_end']:g} s", file=sys.stderr)
+    else:
+        case = Case.load(args.case)
+        if args.sets:
+            case = case.with_overrides(parse_sets(args.sets))
+        for note in case.notes:
+            print(f"note: {note}", file=sys.stderr)
+        for warning in case.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
+        out = Path(args.out) if args.out else Path("runs") / case.name
+        sim = Simulation(case, out=out, force=args.force)
+        print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {case['time.t_end']:g} s -> {out}", file=sys.stderr)
 
     def on_term(signum, frame):  # SIGTERM stops like Ctrl-C
         raise KeyboardInterrupt
@@ -106,7 +157,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     try:
         summary = sim.run(progress=not args.no_progress)
     except KeyboardInterrupt:
-        print(f"\ninterrupted at t = {sim.time:.4f} s (step {sim.steps}); outputs so far are in {out}", file=sys.stderr)
+        print(
+            f"\ninterrupted at t = {sim.time:.4f} s (step {sim.steps}); outputs and a checkpoint are in {out}\n"
+            f"continue with: flumesph run {out} --resume",
+            file=sys.stderr,
+        )
         return EXIT_INTERRUPTED
     print(json.dumps({k: summary[k] for k in ("case", "steps", "t_end_s", "wall_time_s", "particle_steps_per_s", "depth_averaged_velocity_ms")}, indent=1))
     print(out)
@@ -196,6 +251,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("\ninterrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except CheckpointError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except FlumesphError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

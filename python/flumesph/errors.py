@@ -25,3 +25,7 @@ class InstabilityError(FlumesphError, RuntimeError):
 
 class OutputError(FlumesphError, OSError):
     """A run directory cannot be created or written."""
+
+
+class CheckpointError(FlumesphError):
+    """A checkpoint is missing, damaged, or belongs to a different case."""

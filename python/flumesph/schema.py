@@ -126,6 +126,7 @@ FIELDS: tuple[Field, ...] = (
     F("reference.surface_sigma", "float", 0.0, "m", "Measured standard deviation of the water-surface fluctuation (Table 2); 0: none.", low=0.0, high=10.0),
     # output
     F("output.snapshot_interval", "float", 0.0, "s", "Simulated time between particle snapshots (0: 20 over the run).", low=0.0, high=1e6),
+    F("output.checkpoint_interval", "float", 300.0, "s", "Wall-clock seconds between checkpoints in DIR/checkpoint (the last two are kept; 0: at every output time). Interrupted and finished runs always write one.", low=0.0, high=1e6),
     F("output.timeseries_interval", "float", 0.0, "s", "Simulated time between rows of timeseries.csv (0: 500 rows over the run).", low=0.0, high=1e6),
 )
 

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import json
 import math
+import contextlib
 import shutil
+import signal
+import threading
 import time as _time
 from pathlib import Path
 from typing import Any
@@ -13,7 +16,7 @@ import numpy as np
 
 from . import _core
 from .case import Case
-from .errors import InstabilityError, OutputError
+from .errors import CheckpointError, InstabilityError, OutputError
 from .statistics import FlumeStatistics
 from .output import TimeSeries, profiles_csv, pvd_text, vtp_bytes, write_atomic, write_json
 
@@ -100,7 +103,7 @@ class Simulation:
     """One run of a case. `out` (optional) is the run directory; an existing non-empty
     directory is refused unless `force=True`."""
 
-    def __init__(self, case: Case, out: str | Path | None = None, *, force: bool = False):
+    def __init__(self, case: Case, out: str | Path | None = None, *, force: bool = False, _resume: bool = False):
         self.case = case
         self._solver = _core.Solver(json.dumps(core_config(case)), json.dumps(core_geometry(case)), case["numerics.wall_layers"], json.dumps(core_initial(case)))
         self.out = Path(out) if out is not None else None
@@ -110,8 +113,44 @@ class Simulation:
         self._snapshots: list[tuple[float, str]] = []
         self.statistics = FlumeStatistics(case) if case["domain.kind"] == "flume" else None
         self._column: Any = None
-        if self.out is not None:
+        # output schedule: next simulated times of each output (saved in checkpoints)
+        self._next = {"snap": self.time, "ts": self.time, "stat": self.time if self.statistics is not None else math.inf}
+        self._last_checkpoint = _time.perf_counter()
+        if self.out is not None and not _resume:
             self._prepare_out(force)
+
+    # checkpoints ------------------------------------------------------------------------
+    CHECKPOINT_KEEP = 2
+
+    def checkpoint(self) -> Path | None:
+        """Writes DIR/checkpoint/checkpoint_<steps>.npz (temporary file, flush, rename)
+        holding the solver state and every accumulator, and keeps the last two. Returns
+        its path (None without a run directory)."""
+        if self.out is None:
+            return None
+        from .checkpoint import write_checkpoint
+
+        path = write_checkpoint(self, self.out / "checkpoint", keep=self.CHECKPOINT_KEEP)
+        self._last_checkpoint = _time.perf_counter()
+        return path
+
+    @classmethod
+    def load(cls, directory: str | Path) -> "Simulation":
+        """The Simulation of run directory `directory` at its last readable checkpoint
+        (the case from its case.toml); `run()` continues it, with outputs in the same
+        directory."""
+        from .checkpoint import read_latest
+
+        directory = Path(directory)
+        if not (directory / "case.toml").exists():
+            raise CheckpointError(f"{directory} is not a run directory (no case.toml)")
+        case = Case.from_toml(directory / "case.toml")
+        # temporary files of writes cut short by a kill (the real files are complete or absent)
+        for stale in [*directory.glob(".*.tmp"), *directory.glob("snapshots/.*.tmp")]:
+            stale.unlink(missing_ok=True)
+        sim = cls(case, out=directory, _resume=True)
+        read_latest(sim, directory / "checkpoint")
+        return sim
 
     # run directory --------------------------------------------------------------------
     def _prepare_out(self, force: bool) -> None:
@@ -176,10 +215,39 @@ class Simulation:
         """Steps until the simulated time reaches t (s); the last step is not shortened,
         so `time` may pass t by less than one Δt. Writes nothing."""
         start = _time.perf_counter()
+        self._in_core = True
         try:
+            if self._stop_requested:
+                raise KeyboardInterrupt
             self._solver.advance_to(float(t))
         finally:
+            self._in_core = False
             self.wall_time_s += _time.perf_counter() - start
+
+    _in_core = False
+    _stop_requested = False
+
+    @contextlib.contextmanager
+    def _stop_safely(self):
+        """During run(): Ctrl-C and SIGTERM stop the run only between two solver steps.
+        A signal that arrives while outputs are being written is held until they are done,
+        so a checkpoint never captures half-finished output bookkeeping."""
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+
+        def handler(signum, frame):
+            self._stop_requested = True
+            if self._in_core:
+                raise KeyboardInterrupt
+
+        old = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            yield
+        finally:
+            for sig, h in old.items():
+                signal.signal(sig, h)
+            self._stop_requested = False
 
     def run(self, progress: bool = False) -> dict[str, Any]:
         """Runs to time.t_end with the output schedule; returns the summary. On Ctrl-C or
@@ -188,38 +256,46 @@ class Simulation:
         snap_dt = self.case["output.snapshot_interval"] or t_end / 20
         ts_dt = self.case["output.timeseries_interval"] or t_end / 500
         stat_dt = self.case["statistics.interval"]
-        next_snap, next_ts, next_stat = self.time, self.time, self.time if self.statistics is not None else math.inf
+        ck_dt = self.case["output.checkpoint_interval"]
+        nxt = self._next
         bar = _progress_bar(t_end, self.time) if progress else None
         last_flush = _time.perf_counter()
         self.status = "running"
         try:
-            while True:
-                if self.time >= next_stat:
-                    assert self.statistics is not None
-                    self.statistics.sample(self)
-                    while next_stat <= self.time:
-                        next_stat += stat_dt
-                if self.time >= next_ts:
-                    self._timeseries_row()
-                    while next_ts <= self.time:
-                        next_ts += ts_dt
-                if self.time >= next_snap:
-                    self._snapshot()
-                    while next_snap <= self.time:
-                        next_snap += snap_dt
-                if bar is not None:
-                    bar.n = min(self.time, t_end)
-                    rate = self.steps / self.wall_time_s if self.wall_time_s > 0 else 0.0
-                    bar.set_postfix_str(f"{self.steps} steps, {rate:,.0f} steps/s", refresh=False)
-                    bar.refresh()
-                if self.time >= t_end:
-                    break
-                self.advance_to(min(next_snap, next_ts, next_stat, t_end))
-                if self.out is not None and _time.perf_counter() - last_flush > 10.0:
-                    self._write_tables()
-                    last_flush = _time.perf_counter()
+            with self._stop_safely():
+                while True:
+                    if self.time >= nxt["stat"]:
+                        assert self.statistics is not None
+                        self.statistics.sample(self)
+                        while nxt["stat"] <= self.time:
+                            nxt["stat"] += stat_dt
+                    if self.time >= nxt["ts"]:
+                        self._timeseries_row()
+                        while nxt["ts"] <= self.time:
+                            nxt["ts"] += ts_dt
+                    if self.time >= nxt["snap"]:
+                        self._snapshot()
+                        while nxt["snap"] <= self.time:
+                            nxt["snap"] += snap_dt
+                    if bar is not None:
+                        bar.n = min(self.time, t_end)
+                        rate = self.steps / self.wall_time_s if self.wall_time_s > 0 else 0.0
+                        bar.set_postfix_str(f"{self.steps} steps, {rate:,.0f} steps/s", refresh=False)
+                        bar.refresh()
+                    if self.time >= t_end:
+                        break
+                    # All outputs due at this time are done: a consistent point to save.
+                    if self.out is not None and _time.perf_counter() - self._last_checkpoint >= ck_dt:
+                        self.checkpoint()
+                    self.advance_to(min(nxt["snap"], nxt["ts"], nxt["stat"], t_end))
+                    if self.out is not None and _time.perf_counter() - last_flush > 10.0:
+                        self._write_tables()
+                        last_flush = _time.perf_counter()
         except KeyboardInterrupt:
+            # The core stops between two steps, so the state is consistent: save it before
+            # _finish adds the closing time-series row (a file output, not run state).
             self.status = "interrupted"
+            self.checkpoint()
             self._finish()
             raise
         except InstabilityError:
@@ -233,6 +309,7 @@ class Simulation:
         if self._snapshots and self._snapshots[-1][0] != self.time:
             self._snapshot()
         self._finish()
+        self.checkpoint()  # the final state, so a finished run can be extended (--resume with a later time.t_end)
         return self.summary
 
     # outputs ----------------------------------------------------------------------------

@@ -7,6 +7,8 @@ use crate::Real;
 pub enum CoreError {
     /// A configuration or geometry value the solver cannot use.
     InvalidConfig { field: String, message: String },
+    /// A checkpoint that cannot be restored into this solver.
+    Checkpoint(String),
     /// The run blew up: which quantity, where and when.
     Instability {
         time: Real,
@@ -31,6 +33,7 @@ impl fmt::Display for CoreError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CoreError::InvalidConfig { field, message } => write!(f, "{field}: {message}"),
+            CoreError::Checkpoint(message) => write!(f, "{message}"),
             CoreError::Instability { time, step, particle, field, value, hint } => write!(
                 f,
                 "instability at t = {time:.6} s (step {step}): particle {particle} has {field} = {value:e}; {hint}"

@@ -637,6 +637,36 @@ impl Solver {
         self.pool.install(|| crate::probe::probe(self, xs, ys))
     }
 
+    /// Internals saved by checkpoint.rs.
+    pub(crate) fn internals(&self) -> (&NeighbourList, &[Real], Real, (Real, Real)) {
+        (&self.list, &self.surface_bins, self.bin_width, self.motion_bounds)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn restore_internals(
+        &mut self,
+        radius: Real,
+        builds: u64,
+        x_built: Vec<Real>,
+        y_built: Vec<Real>,
+        chunks: Vec<crate::neighbours::NeighbourChunk>,
+        surface_bins: Vec<Real>,
+        bin_width: Real,
+        motion_bounds: (Real, Real),
+    ) {
+        self.list.radius = radius;
+        self.list.builds = builds;
+        self.list.x_built = x_built;
+        self.list.y_built = y_built;
+        self.list.chunks = chunks;
+        self.surface_bins = surface_bins;
+        self.bin_width = bin_width;
+        self.motion_bounds = motion_bounds;
+        // The rates of the last evaluation are not part of the state: every step starts
+        // with an evaluation. Keep the buffer sized.
+        self.rates.resize(self.particles.len(), Rates::default());
+    }
+
     pub(crate) fn periodic(&self) -> Periodic {
         self.periodic
     }

@@ -249,3 +249,51 @@ fn neighbour_list_matches_all_pairs_reference() {
         }
     }
 }
+
+#[test]
+fn a_restored_checkpoint_continues_with_the_same_bits() {
+    // Mixing length with the column depth (bins between updates), drag, MLS and SPS lag:
+    // every piece of carried state. Save at step 23 (not a multiple of the filter or depth
+    // intervals), continue both the original and a fresh solver loaded from the bytes.
+    let dx = 1.0e-3;
+    let mut c = config_all_terms(dx, KernelKind::CubicSpline);
+    c.density_filter = FilterKind::Mls;
+    c.filter_interval = 4;
+    c.gravity = [0.05, -9.81];
+    c.turbulence = flumesph_core::config::TurbulenceKind::MixingLength;
+    c.mixing_length.depth_update_interval = 5;
+    c.mixing_length.total_depth = 0.015;
+    c.bed_drag.enabled = true;
+    c.bed_drag.roughness_height = 0.004;
+    let spec = GeometrySpec::Flume { length: 0.04, depth: 0.015 };
+    let init = InitialVelocity::Uniform { u: 0.1 };
+    let mut a = Solver::from_geometry(c.clone(), &spec, 2, &init).unwrap();
+    for _ in 0..23 {
+        a.step().unwrap();
+    }
+    let bytes = a.save_state();
+    let mut other = c.clone();
+    other.threads = 2;
+    let mut b = Solver::from_geometry(other, &spec, 2, &init).unwrap();
+    b.load_state(&bytes).unwrap();
+    assert_eq!(b.save_state(), bytes, "save ∘ load is the identity");
+    for _ in 0..30 {
+        a.step().unwrap();
+        b.step().unwrap();
+    }
+    assert_eq!((a.time, a.steps, a.dt), (b.time, b.steps, b.dt));
+    assert_eq!(a.particles.x, b.particles.x);
+    assert_eq!(a.particles.u, b.particles.u);
+    assert_eq!(a.particles.rho, b.particles.rho);
+    assert_eq!(a.particles.tau_xy, b.particles.tau_xy);
+    assert_eq!(a.particles.id, b.particles.id);
+    // damaged or foreign checkpoints are refused without touching the state
+    let before = b.save_state();
+    assert!(b.load_state(&bytes[..bytes.len() - 3]).is_err());
+    assert!(b.load_state(b"not a checkpoint").is_err());
+    let mut foreign = c.clone();
+    foreign.cfl = 0.2;
+    let mut f = Solver::from_geometry(foreign, &spec, 2, &init).unwrap();
+    assert!(f.load_state(&bytes).is_err());
+    assert_eq!(b.save_state(), before);
+}

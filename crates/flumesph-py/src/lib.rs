@@ -23,6 +23,7 @@ fn to_py(py: Python<'_>, err: CoreError) -> PyErr {
         CoreError::Instability { time, step, particle, field, value, hint } => errors
             .getattr("InstabilityError")
             .and_then(|cls| cls.call1((err.to_string(), *time, *step, *particle, field.as_str(), *value, hint.as_str()))),
+        CoreError::Checkpoint(message) => errors.getattr("CheckpointError").and_then(|cls| cls.call1((message.as_str(),))),
     };
     match built {
         Ok(exc) => PyErr::from_value(exc),
@@ -110,6 +111,16 @@ impl Solver {
     #[getter]
     fn periodic_length(&self) -> Option<f64> {
         self.inner.config.periodic_length
+    }
+
+    /// The complete dynamic state as bytes (checkpoint).
+    fn save_state<'py>(&self, py: Python<'py>) -> Bound<'py, pyo3::types::PyBytes> {
+        pyo3::types::PyBytes::new(py, &self.inner.save_state())
+    }
+
+    /// Restores a state from `save_state` of a solver of the same case.
+    fn load_state(&mut self, py: Python<'_>, state: &[u8]) -> PyResult<()> {
+        self.inner.load_state(state).map_err(|e| to_py(py, e))
     }
 
     #[getter]

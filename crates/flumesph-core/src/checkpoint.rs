@@ -1,0 +1,242 @@
+//! The solver's complete dynamic state as bytes, so a run can stop and continue with the
+//! same bits: a checkpoint restored into a solver built from the same case steps exactly as
+//! the original would have (same particle order, same neighbour list, same Δt, same lagged
+//! SPS stress, same column-depth bins).
+//!
+//! Format: the magic `FSPHCK01`, then fields in a fixed order, little-endian; arrays are a
+//! u64 length then the elements. A digest of the configuration (its Debug text) guards against
+//! restoring into a solver of a different case.
+use crate::error::CoreError;
+use crate::neighbours::NeighbourChunk;
+use crate::solver::Solver;
+use crate::state::ParticleKind;
+use crate::Real;
+
+const MAGIC: &[u8; 8] = b"FSPHCK01";
+
+#[derive(Default)]
+struct Writer(Vec<u8>);
+
+impl Writer {
+    fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f64(&mut self, v: Real) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f64s(&mut self, v: &[Real]) {
+        self.u64(v.len() as u64);
+        for x in v {
+            self.f64(*x);
+        }
+    }
+    fn u32s(&mut self, v: &[u32]) {
+        self.u64(v.len() as u64);
+        for x in v {
+            self.0.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    fn bytes(&mut self, v: &[u8]) {
+        self.u64(v.len() as u64);
+        self.0.extend_from_slice(v);
+    }
+}
+
+struct Reader<'a> {
+    data: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], CoreError> {
+        if self.at + n > self.data.len() {
+            return Err(corrupt("truncated"));
+        }
+        let s = &self.data[self.at..self.at + n];
+        self.at += n;
+        Ok(s)
+    }
+    fn u64(&mut self) -> Result<u64, CoreError> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn f64(&mut self) -> Result<Real, CoreError> {
+        Ok(Real::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn len(&mut self, max: usize) -> Result<usize, CoreError> {
+        let n = self.u64()? as usize;
+        if n > max {
+            return Err(corrupt("array length out of range"));
+        }
+        Ok(n)
+    }
+    fn f64s(&mut self, max: usize) -> Result<Vec<Real>, CoreError> {
+        let n = self.len(max)?;
+        let raw = self.take(8 * n)?;
+        Ok(raw.chunks_exact(8).map(|c| Real::from_le_bytes(c.try_into().unwrap())).collect())
+    }
+    fn u32s(&mut self, max: usize) -> Result<Vec<u32>, CoreError> {
+        let n = self.len(max)?;
+        let raw = self.take(4 * n)?;
+        Ok(raw.chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect())
+    }
+    fn bytes(&mut self, max: usize) -> Result<&'a [u8], CoreError> {
+        let n = self.len(max)?;
+        self.take(n)
+    }
+}
+
+fn corrupt(why: &str) -> CoreError {
+    CoreError::Checkpoint(format!("the checkpoint is damaged or not a flumesph checkpoint ({why})"))
+}
+
+/// FNV-1a 64 of the configuration's JSON: cheap and stable across runs and machines.
+fn digest(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf29ce484222325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x100000001b3);
+    }
+    h
+}
+
+fn config_digest(solver: &Solver) -> u64 {
+    let mut c = solver.config.clone();
+    c.threads = 0; // the thread count may change between save and restore
+    // Debug prints every float in its shortest round-trip form, so equal configs give equal text.
+    digest(format!("{c:?}").as_bytes())
+}
+
+impl Solver {
+    /// The complete dynamic state as bytes (see the module docs).
+    pub fn save_state(&self) -> Vec<u8> {
+        let mut w = Writer::default();
+        w.0.extend_from_slice(MAGIC);
+        w.u64(config_digest(self));
+        w.f64(self.time);
+        w.u64(self.steps);
+        w.f64(self.dt);
+        w.u64(self.mls_fallbacks);
+        let t = self.times;
+        for v in [t.neighbours, t.forces, t.turbulence, t.integrate, t.filter, t.checks] {
+            w.f64(v);
+        }
+        let p = &self.particles;
+        for a in [&p.x, &p.y, &p.u, &p.v, &p.rho, &p.p, &p.mass, &p.tau_xx, &p.tau_xy, &p.tau_yy, &p.nu_t] {
+            w.f64s(a);
+        }
+        w.bytes(&p.kind.iter().map(|k| *k as u8).collect::<Vec<u8>>());
+        w.u32s(&p.id);
+        let (list, surface_bins, bin_width, motion_bounds) = self.internals();
+        w.f64(list.radius);
+        w.u64(list.builds);
+        w.f64s(&list.x_built);
+        w.f64s(&list.y_built);
+        w.u64(list.chunks.len() as u64);
+        for c in &list.chunks {
+            w.u64(c.start as u64);
+            w.u32s(&c.offsets);
+            w.u32s(&c.neighbours);
+        }
+        w.f64s(surface_bins);
+        w.f64(bin_width);
+        w.f64(motion_bounds.0);
+        w.f64(motion_bounds.1);
+        w.0
+    }
+
+    /// Restores a state saved by `save_state` from a solver of the same case (any thread
+    /// count); the current state is replaced only if the whole checkpoint reads back.
+    pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), CoreError> {
+        let mut r = Reader { data: bytes, at: 0 };
+        if r.take(8).map_err(|_| corrupt("too short"))? != MAGIC {
+            return Err(corrupt("wrong magic"));
+        }
+        if r.u64()? != config_digest(self) {
+            return Err(CoreError::Checkpoint(
+                "the checkpoint was written by a different case (the solver configuration differs)".into(),
+            ));
+        }
+        let n = self.particles.len();
+        let time = r.f64()?;
+        let steps = r.u64()?;
+        let dt = r.f64()?;
+        let mls_fallbacks = r.u64()?;
+        let mut times = [0.0; 6];
+        for v in times.iter_mut() {
+            *v = r.f64()?;
+        }
+        let mut arrays = Vec::with_capacity(11);
+        for _ in 0..11 {
+            let a = r.f64s(n)?;
+            if a.len() != n {
+                return Err(CoreError::Checkpoint(format!(
+                    "the checkpoint holds {} particles, this case {n}",
+                    a.len()
+                )));
+            }
+            arrays.push(a);
+        }
+        let kind: Vec<ParticleKind> = r
+            .bytes(n)?
+            .iter()
+            .map(|b| match b {
+                0 => Ok(ParticleKind::Fluid),
+                1 => Ok(ParticleKind::Wall),
+                _ => Err(corrupt("particle kind")),
+            })
+            .collect::<Result<_, _>>()?;
+        let id = r.u32s(n)?;
+        if kind.len() != n || id.len() != n {
+            return Err(corrupt("particle count"));
+        }
+        let radius = r.f64()?;
+        let builds = r.u64()?;
+        let x_built = r.f64s(n)?;
+        let y_built = r.f64s(n)?;
+        let nchunks = r.len(n + 1)?;
+        let mut chunks = Vec::with_capacity(nchunks);
+        for _ in 0..nchunks {
+            let start = r.u64()? as usize;
+            let offsets = r.u32s(n + 1)?;
+            let neighbours = r.u32s(usize::MAX / 8)?;
+            if start > n || offsets.last().map_or(true, |&o| o as usize != neighbours.len()) || neighbours.iter().any(|&b| b as usize >= n) {
+                return Err(corrupt("neighbour list"));
+            }
+            chunks.push(NeighbourChunk { start, offsets, neighbours });
+        }
+        let surface_bins = r.f64s(usize::MAX / 8)?;
+        let bin_width = r.f64()?;
+        let mb = (r.f64()?, r.f64()?);
+        if r.at != bytes.len() {
+            return Err(corrupt("trailing bytes"));
+        }
+        // all read: commit
+        self.time = time;
+        self.steps = steps;
+        self.dt = dt;
+        self.mls_fallbacks = mls_fallbacks;
+        let t = &mut self.times;
+        [t.neighbours, t.forces, t.turbulence, t.integrate, t.filter, t.checks] = times;
+        let p = &mut self.particles;
+        let mut it = arrays.into_iter();
+        for dst in [
+            &mut p.x, &mut p.y, &mut p.u, &mut p.v, &mut p.rho, &mut p.p, &mut p.mass, &mut p.tau_xx, &mut p.tau_xy, &mut p.tau_yy, &mut p.nu_t,
+        ] {
+            *dst = it.next().unwrap();
+        }
+        p.kind = kind;
+        p.id = id;
+        self.restore_internals(radius, builds, x_built, y_built, chunks, surface_bins, bin_width, mb);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn digest_is_fnv1a() {
+        // FNV-1a 64 test vectors
+        assert_eq!(super::digest(b""), 0xcbf29ce484222325);
+        assert_eq!(super::digest(b"a"), 0xaf63dc4c8601ec8c);
+    }
+}
