@@ -342,6 +342,11 @@ class Case:
                 )
             if any(b <= a for a, b in zip(ys, ys[1:])):
                 raise CaseError("initial.profile_y must be strictly increasing")
+        start = v["statistics.start"]
+        if start != "auto" and start >= v["time.t_end"]:
+            raise CaseError(
+                f"statistics.start ({start:g} s) must be before time.t_end ({v['time.t_end']:g} s): the statistics window would be empty"
+            )
         c0, speed = v["fluid.sound_speed"], self.expected_speed()
         if speed > 0 and c0 < 10 * speed:
             self.warnings.append(
