@@ -342,6 +342,12 @@ class Case:
                 )
             if any(b <= a for a, b in zip(ys, ys[1:])):
                 raise CaseError("initial.profile_y must be strictly increasing")
+        if kind == "flume" and v["surface.gauges"]:
+            if not (v["surface.x_start"] <= v["surface.x_end"] <= v["domain.length"] + 1e-12):
+                raise CaseError(
+                    f"surface gauges from surface.x_start ({v['surface.x_start']:g} m) to surface.x_end ({v['surface.x_end']:g} m) "
+                    f"must lie inside the flume [0, domain.length = {v['domain.length']:g} m], start ≤ end"
+                )
         start = v["statistics.start"]
         if start != "auto" and start >= v["time.t_end"]:
             raise CaseError(

@@ -38,6 +38,7 @@ def _meta(sim: "Simulation") -> dict:
         "wall_time_s": sim.wall_time_s,
         "timeseries": [list(r) for r in sim.timeseries.rows],
         "snapshots": [list(s) for s in sim._snapshots],
+        "gauges_t": None if sim.gauges is None else sim.gauges.t,
         "statistics": None if st is None else {"t": st.t, "u_da": st.u_da, "surface": st.surface, "samples": st.samples, "start": st.start},
     }
 
@@ -45,6 +46,8 @@ def _meta(sim: "Simulation") -> dict:
 def write_checkpoint(sim: "Simulation", directory: Path, keep: int = 2) -> Path:
     directory.mkdir(parents=True, exist_ok=True)
     arrays = {"core": np.frombuffer(sim._solver.save_state(), dtype=np.uint8), "meta": np.frombuffer(json.dumps(_meta(sim)).encode(), dtype=np.uint8)}
+    if sim.gauges is not None:
+        arrays["gauges_elevation"] = sim.gauges.array()
     if sim.statistics is not None:
         arrays["stat_n"] = sim.statistics.n
         for k, v in sim.statistics.sums.items():
@@ -65,11 +68,15 @@ def _restore(sim: "Simulation", path: Path) -> None:
             raise CheckpointError(f"{path}: checkpoint format {meta.get('format')} is not {FORMAT}")
         core = z["core"].tobytes()
         stats = {k[5:]: z[k].copy() for k in z.files if k.startswith("stat_")}
+        gauges = z["gauges_elevation"].copy() if "gauges_elevation" in z.files else None
     sim._solver.load_state(core)
     sim._next = {k: float(v) for k, v in meta["next"].items()}
     sim.wall_time_s = meta["wall_time_s"]
     sim.timeseries.rows = [tuple(r) for r in meta["timeseries"]]
     sim._snapshots = [(float(t), str(n)) for t, n in meta["snapshots"]]
+    if sim.gauges is not None and gauges is not None:
+        sim.gauges.t = [float(t) for t in meta["gauges_t"]]
+        sim.gauges.elevation = list(gauges)
     st = sim.statistics
     if st is not None and meta["statistics"] is not None:
         m = meta["statistics"]

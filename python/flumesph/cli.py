@@ -220,6 +220,13 @@ def _cmd_column(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_report(args: argparse.Namespace) -> int:
+    from .report import write_report
+
+    print(write_report(args.dir))
+    return 0
+
+
 def _not_yet(what: str, issue: int):
     def run(_: argparse.Namespace) -> int:
         print(f"error: flumesph {what} is not implemented yet (issue #{issue})", file=sys.stderr)
@@ -235,7 +242,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "run": _cmd_run,
         "bench": _cmd_bench,
         "column": _cmd_column,
-        "report": _not_yet("report", 4),
+        "report": _cmd_report,
         "validate": _not_yet("validate", 4),
     }
     try:

@@ -26,6 +26,7 @@ def write_atomic(path: Path, data: bytes | str) -> None:
                 f.write(raw)
                 f.flush()
                 os.fsync(f.fileno())
+            os.chmod(tmp, 0o644)  # mkstemp makes 0600; outputs are for sharing
             os.replace(tmp, path)
         except BaseException:
             if os.path.exists(tmp):
@@ -33,6 +34,24 @@ def write_atomic(path: Path, data: bytes | str) -> None:
             raise
     except OSError as e:
         raise OutputError(f"cannot write {path}: {e.strerror or e}") from None
+
+
+def write_netcdf_atomic(path: Path, ds) -> None:
+    """An xarray Dataset to NetCDF (netCDF4 engine) through a temporary file, fsync and
+    rename, like write_atomic."""
+    path = Path(path)
+    tmp = path.parent / f".{path.name}.{os.getpid()}.tmp"
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        with open(tmp, "rb") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        raise OutputError(f"cannot write {path}: {e.strerror or e}") from None
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def write_json(path: Path, obj: Mapping[str, Any]) -> None:
@@ -136,3 +155,21 @@ def profiles_csv(prof: Mapping[str, Any]) -> str:
         vals = [prof[c][i] for c in cols]
         lines.append(",".join("" if v != v else repr(float(v)) for v in vals))
     return "\n".join(lines) + "\n"
+
+
+def read_vtp(path: Path) -> dict[str, Any]:
+    """Reads a snapshot written by `vtp_bytes`: {"points": (n, 3), "time": float, and each
+    point-data array by name}."""
+    import re
+
+    text = Path(path).read_text()
+    types = {"Float64": np.float64, "Float32": np.float32, "Int32": np.int32, "Int64": np.int64, "UInt8": np.uint8, "UInt32": np.uint32}
+    out: dict[str, Any] = {}
+    for m in re.finditer(r'<DataArray type="(\w+)" Name="(\w+)" NumberOfComponents="(\d+)" format="binary">([^<]*)</DataArray>', text):
+        kind, name, nc, enc = m.group(1), m.group(2), int(m.group(3)), m.group(4)
+        raw = base64.b64decode(enc[8:])  # after the 4-byte length header (8 base64 chars)
+        arr = np.frombuffer(raw, dtype=types[kind])
+        out[name.lower() if name == "Points" else name] = arr.reshape(-1, nc) if nc > 1 else arr
+    t = re.search(r'Name="TimeValue" NumberOfTuples="1" format="ascii">([^<]*)</DataArray>', text)
+    out["time"] = float(t.group(1)) if t else float("nan")
+    return out

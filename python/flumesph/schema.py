@@ -118,6 +118,15 @@ FIELDS: tuple[Field, ...] = (
     F("statistics.steady_window", "float", 30.0, "s", "Steady-state rule (paper 4.1): the depth-averaged velocity stays within ±statistics.steady_tolerance of its mean over a window this long.", low=0.0, low_open=True, high=1e6),
     F("statistics.steady_tolerance", "float", 0.02, "-", "Relative band of the steady-state rule.", low=0.0, low_open=True, high=1.0),
     F("statistics.profile_columns", "int", 16, "-", "Number of x positions at which profiles are sampled (then averaged over x).", low=1, high=10000),
+    F("statistics.dy", "float", 0.0005, "m", "Vertical spacing of the statistics grid (profiles and stats.nc).", low=1e-6, high=1.0),
+    # water-surface gauges (paper Eq. 22)
+    F("surface.gauges", "bool", True, "", "Water-surface gauges by the ∇·r method (flume cases): time series in surface.nc, σ and depth in summary.json."),
+    F("surface.x_start", "float", 0.02, "m", "First gauge position.", low=0.0, high=100.0),
+    F("surface.x_end", "float", 0.18, "m", "Last gauge position (at most domain.length).", low=0.0, high=100.0),
+    F("surface.spacing", "float", 0.0025, "m", "Distance between gauges.", low=1e-5, low_open=False, high=100.0),
+    F("surface.interval", "float", 0.02, "s", "Sampling interval of the gauges (0.02 s: the paper's 50 Hz).", low=1e-6, high=1e6),
+    F("surface.resolution", "float", 2.0e-5, "m", "Spacing of the ∇·r points through the surface region (the paper's 0.02 mm).", low=1e-7, high=0.01),
+    F("surface.threshold", "float", 1.4, "-", "∇·r value that marks the free surface (2 inside the fluid in 2D).", low=0.1, high=1.99),
     # reference data (measured), for comparison in summary.json and the report; 0 = none
     F("reference.mean_velocity", "float", 0.0, "m/s", "Measured depth-averaged velocity U (Table 1); 0: none.", low=0.0, high=100.0),
     F("reference.depth", "float", 0.0, "m", "Measured water depth h_w above the datum y₀ (Table 1, or Table 2 where measured); 0: none.", low=0.0, high=100.0),

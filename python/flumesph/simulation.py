@@ -18,7 +18,8 @@ from . import _core
 from .case import Case
 from .errors import CheckpointError, InstabilityError, OutputError
 from .statistics import FlumeStatistics
-from .output import TimeSeries, profiles_csv, pvd_text, vtp_bytes, write_atomic, write_json
+from .surface import SurfaceGauges
+from .output import TimeSeries, profiles_csv, write_netcdf_atomic, pvd_text, vtp_bytes, write_atomic, write_json
 
 PRECISION = "f64"
 
@@ -112,9 +113,15 @@ class Simulation:
         self.wall_time_s = 0.0
         self._snapshots: list[tuple[float, str]] = []
         self.statistics = FlumeStatistics(case) if case["domain.kind"] == "flume" else None
+        self.gauges = SurfaceGauges(case) if self.statistics is not None and case["surface.gauges"] else None
         self._column: Any = None
         # output schedule: next simulated times of each output (saved in checkpoints)
-        self._next = {"snap": self.time, "ts": self.time, "stat": self.time if self.statistics is not None else math.inf}
+        self._next = {
+            "snap": self.time,
+            "ts": self.time,
+            "stat": self.time if self.statistics is not None else math.inf,
+            "surf": self.statistics.start if self.gauges is not None else math.inf,
+        }
         self._last_checkpoint = _time.perf_counter()
         if self.out is not None and not _resume:
             self._prepare_out(force)
@@ -257,6 +264,7 @@ class Simulation:
         ts_dt = self.case["output.timeseries_interval"] or t_end / 500
         stat_dt = self.case["statistics.interval"]
         ck_dt = self.case["output.checkpoint_interval"]
+        surf_dt = self.case["surface.interval"]
         nxt = self._next
         bar = _progress_bar(t_end, self.time) if progress else None
         last_flush = _time.perf_counter()
@@ -269,6 +277,11 @@ class Simulation:
                         self.statistics.sample(self)
                         while nxt["stat"] <= self.time:
                             nxt["stat"] += stat_dt
+                    if self.time >= nxt["surf"]:
+                        assert self.gauges is not None
+                        self.gauges.sample(self)
+                        while nxt["surf"] <= self.time:
+                            nxt["surf"] += surf_dt
                     if self.time >= nxt["ts"]:
                         self._timeseries_row()
                         while nxt["ts"] <= self.time:
@@ -287,7 +300,7 @@ class Simulation:
                     # All outputs due at this time are done: a consistent point to save.
                     if self.out is not None and _time.perf_counter() - self._last_checkpoint >= ck_dt:
                         self.checkpoint()
-                    self.advance_to(min(nxt["snap"], nxt["ts"], nxt["stat"], t_end))
+                    self.advance_to(min(nxt["snap"], nxt["ts"], nxt["stat"], nxt["surf"], t_end))
                     if self.out is not None and _time.perf_counter() - last_flush > 10.0:
                         self._write_tables()
                         last_flush = _time.perf_counter()
@@ -358,6 +371,11 @@ class Simulation:
         prof = self.profiles()
         if prof is not None:
             write_atomic(self.out / "profiles.csv", profiles_csv(prof))
+        ds = self.statistics.dataset() if self.statistics is not None else None
+        if ds is not None:
+            write_netcdf_atomic(self.out / "stats.nc", ds)
+        if self.gauges is not None and self.gauges.t:
+            write_netcdf_atomic(self.out / "surface.nc", self.gauges.dataset())
 
     def _finish(self) -> None:
         if self.out is not None:
@@ -392,6 +410,9 @@ class Simulation:
         }
         if self.statistics is not None:
             out.update(self.statistics.summary())
+            if self.gauges is not None and len(self.gauges.t) >= 2:
+                out["water_depth_particles_mm"] = out["water_depth_mm"]
+                out.update(self.gauges.summary())
         else:
             start = self.case.statistics_start
             t = self.timeseries.column("time_s") if self.timeseries.rows else np.array([])
@@ -403,6 +424,9 @@ class Simulation:
         if ref_u > 0 and out["depth_averaged_velocity_ms"] is not None:
             out["reference_velocity_ms"] = ref_u
             out["velocity_error_pct"] = 100.0 * (out["depth_averaged_velocity_ms"] / ref_u - 1.0)
+        ref_s = self.case["reference.surface_sigma"]
+        if ref_s > 0 and out["surface_sigma_mm"] is not None:
+            out["reference_surface_sigma_mm"] = 1e3 * ref_s
         ref_h = self.case["reference.depth"]
         if ref_h > 0 and out["water_depth_mm"] is not None:
             out["reference_depth_mm"] = 1e3 * ref_h

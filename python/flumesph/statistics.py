@@ -22,23 +22,7 @@ import numpy as np
 if TYPE_CHECKING:
     from .simulation import Simulation
 
-KAPPA = 0.41
-LOG_LAW_CONSTANT = 8.5
-
-
-def log_law(y: np.ndarray, u_star: float, ks: float) -> np.ndarray:
-    """Rough-bed log law U = u* (ln(y/k_s)/κ + 8.5) (paper Eq. 11), y above the datum."""
-    return u_star * (np.log(y / ks) / KAPPA + LOG_LAW_CONSTANT)
-
-
-def fit_ks(y: np.ndarray, u: np.ndarray, u_star: float) -> float:
-    """k_s (m) of the log law that fits u(y) in least squares on ln k_s (closed form)."""
-    return float(np.exp(np.mean(np.log(y) - KAPPA * (u / u_star - LOG_LAW_CONSTANT))))
-
-
-def msep(u: np.ndarray, u_ref: np.ndarray) -> float:
-    """Mean square error percentage 100·mean(((u − u_ref)/u_ref)²) (physics.md section 3)."""
-    return float(100.0 * np.mean(((u - u_ref) / u_ref) ** 2))
+from .analysis import fit_ks, log_law, msep  # noqa: F401  (re-exported)
 
 
 def steady_time(t: np.ndarray, u: np.ndarray, window: float, tolerance: float) -> float | None:
@@ -71,13 +55,14 @@ class FlumeStatistics:
         H = case["domain.depth"]
         nx = case["statistics.profile_columns"]
         self.px = (np.arange(nx) + 0.5) * self.length / nx
-        self.py = np.arange(1, int(math.ceil(1.25 * H / (0.5 * self.dx))) + 1) * 0.5 * self.dx
+        dy = case["statistics.dy"]
+        self.py = np.arange(1, int(math.ceil(1.25 * H / dy)) + 1) * dy
         self.t: list[float] = []
         self.u_da: list[float] = []
         self.surface: list[float] = []
         shape = (len(self.py), len(self.px))
         self.n = np.zeros(shape)
-        self.sums = {k: np.zeros(shape) for k in ("u", "u2", "v", "v2", "tau", "nu_t")}
+        self.sums = {k: np.zeros(shape) for k in ("u", "u2", "v", "v2", "uv", "tau", "nu_t")}
         self.samples = 0
 
     def measure(self, p: dict[str, np.ndarray]) -> tuple[float, float]:
@@ -105,7 +90,7 @@ class FlumeStatistics:
             ok = (q["shepard"] > 0.5) & np.isfinite(q["u"])
             okr = ok.reshape(X.shape)
             self.n += okr
-            for key, val in (("u", q["u"]), ("u2", q["u"] ** 2), ("v", q["v"]), ("v2", q["v"] ** 2), ("tau", q["tau_xy"]), ("nu_t", q["nu_t"])):
+            for key, val in (("u", q["u"]), ("u2", q["u"] ** 2), ("v", q["v"]), ("v2", q["v"] ** 2), ("uv", q["u"] * q["v"]), ("tau", q["tau_xy"]), ("nu_t", q["nu_t"])):
                 self.sums[key] += np.where(ok, val, 0.0).reshape(X.shape)
             self.samples += 1
         return {"depth_averaged_velocity_ms": u_da, "surface_elevation_m": surface}
@@ -113,6 +98,46 @@ class FlumeStatistics:
     # results ------------------------------------------------------------------------
     def window(self) -> np.ndarray:
         return np.asarray(self.t) >= self.start
+
+    def fields(self) -> dict[str, np.ndarray] | None:
+        """Time-averaged fields on the (y, x) grid: means, variances, u'v' covariance; NaN
+        where the point was wet in fewer than half of the samples."""
+        if self.samples == 0:
+            return None
+        n = self.n
+        with np.errstate(invalid="ignore", divide="ignore"):
+            m = {k: s / n for k, s in self.sums.items()}
+        wet = n >= 0.5 * self.samples
+        out = {
+            "u": m["u"], "v": m["v"],
+            "u_var": np.clip(m["u2"] - m["u"] ** 2, 0.0, None), "v_var": np.clip(m["v2"] - m["v"] ** 2, 0.0, None),
+            "uv_cov": m["uv"] - m["u"] * m["v"], "tau": m["tau"], "nu_t": m["nu_t"],
+        }
+        return {k: np.where(wet, v, np.nan) for k, v in out.items()}
+
+    def dataset(self):
+        """stats.nc content: time-averaged fields on (y, x) and their x-averages, as an
+        xarray Dataset with units and long names."""
+        import xarray as xr
+
+        f = self.fields()
+        if f is None:
+            return None
+        meta = {
+            "u": ("m/s", "time-mean streamwise velocity"), "v": ("m/s", "time-mean bed-normal velocity"),
+            "u_var": ("m2/s2", "variance of u"), "v_var": ("m2/s2", "variance of v"), "uv_cov": ("m2/s2", "covariance u'v'"),
+            "tau": ("Pa", "time-mean total shear stress rho (nu + nu_t)(du/dy + dv/dx)"), "nu_t": ("m2/s", "time-mean eddy viscosity"),
+        }
+        data = {}
+        for k, a in f.items():
+            unit, name = meta[k]
+            data[k] = (("y", "x"), a, {"units": unit, "long_name": name})
+            data[f"{k}_profile"] = (("y",), a.mean(axis=1), {"units": unit, "long_name": name + ", averaged over x (NaN where any column is dry)"})
+        return xr.Dataset(
+            data,
+            coords={"y": ("y", self.py, {"units": "m", "long_name": "height above the flume bed"}), "x": ("x", self.px, {"units": "m", "long_name": "streamwise position"})},
+            attrs={"case": self.case.name, "window_start_s": self.start, "samples": self.samples, "datum_m": self.datum, "source": "flumesph", "Conventions": "CF-1.8"},
+        )
 
     def profiles(self) -> dict[str, np.ndarray] | None:
         """Time-averaged, x-averaged profiles at heights y_m (m above the flume bed); NaN

@@ -1,0 +1,296 @@
+"""`flumesph report DIR`: DIR/report/index.html with one PNG per paper figure that the run
+supports (7, 8, 9, 10, 11, 14, 15, 16, 17) and a table of the run's numbers beside the
+measured ones. Self-contained: the page and its images open offline."""
+from __future__ import annotations
+
+import html
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis as an
+from .case import Case
+from .errors import OutputError
+from .output import read_vtp, write_atomic
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+class Run:
+    """The files of a run directory, loaded on demand."""
+
+    def __init__(self, directory: Path):
+        self.dir = Path(directory)
+        if not (self.dir / "summary.json").exists() or not (self.dir / "case.toml").exists():
+            raise OutputError(f"{self.dir} is not a run directory (needs case.toml and summary.json)")
+        self.case = Case.from_toml(self.dir / "case.toml")
+        self.summary = json.loads((self.dir / "summary.json").read_text())
+
+    def csv(self, name):
+        import pandas as pd
+
+        p = self.dir / name
+        return pd.read_csv(p) if p.exists() else None
+
+    def nc(self, name):
+        import xarray as xr
+
+        p = self.dir / name
+        return xr.load_dataset(p) if p.exists() else None
+
+    def last_snapshot(self):
+        snaps = sorted((self.dir / "snapshots").glob("particles_*.vtp"))
+        return read_vtp(snaps[-1]) if snaps else None
+
+
+def _u_star(run: Run) -> float:
+    c = run.case
+    ref = c["reference.shear_velocity"]
+    if ref > 0:
+        return ref
+    h_w = (run.summary.get("water_depth_mm") or 1e3 * (c["domain.depth"] - c.datum)) * 1e-3
+    return math.sqrt(max(c["domain.gravity"] * h_w * c["domain.slope"], 0.0))
+
+
+def _surface(run: Run) -> float:
+    wd = run.summary.get("water_depth_particles_mm") or run.summary.get("water_depth_mm")
+    return (wd * 1e-3 + run.case.datum) if wd else run.case["domain.depth"]
+
+
+def fig07(run, plt, path):
+    ts = run.csv("timeseries.csv")
+    if ts is None or len(ts) < 2:
+        return None
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.plot(ts["time_s"], ts["depth_averaged_velocity_ms"], label="SPH, depth-averaged")
+    s = run.summary
+    if s.get("statistics_start_s") is not None:
+        ax.axvspan(s["statistics_start_s"], s["t_end_s"], color="0.9", label="statistics window")
+    if s.get("steady_time_s"):
+        ax.axvline(s["steady_time_s"], color="k", ls=":", label=f"steady (±{100 * run.case['statistics.steady_tolerance']:g} % over {run.case['statistics.steady_window']:g} s)")
+    ref = run.case["reference.mean_velocity"]
+    if ref > 0:
+        ax.axhline(ref, color="C3", ls="--", label="measured U (Table 1)")
+    ax.set(xlabel="t (s)", ylabel="U (m/s)", title="Fig. 7: depth-averaged velocity")
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def fig08(run, plt, path):
+    prof = run.csv("profiles.csv")
+    if prof is None:
+        return None
+    c = run.case
+    y0 = c.datum
+    fig, ax = plt.subplots(figsize=(4.5, 5))
+    ax.plot(prof["u_ms"], (prof["y_m"] - y0) * 1e3, "o", ms=3, label="SPH, time-averaged")
+    if "column_u_ms" in prof:
+        ax.plot(prof["column_u_ms"], (prof["y_m"] - y0) * 1e3, "-", label="1D column model")
+    ks = c["reference.hydraulic_roughness"]
+    us = _u_star(run)
+    if ks > 0 and us > 0:
+        y = np.linspace(max(1e-3, c["bed.roughness_height"] - y0), _surface(run) - y0, 50)
+        ax.plot(an.log_law(y, us, ks), y * 1e3, "--", label=f"log law (k_s = {ks * 1e3:g} mm, u* = {us:.3f} m/s)")
+    if c["bed.drag"]:
+        ax.axhline((c["bed.roughness_height"] - y0) * 1e3, color="0.6", lw=0.8, label="sphere tops")
+    ax.set(xlabel="u (m/s)", ylabel="y above the datum (mm)", title="Fig. 8: velocity profile")
+    ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+def fig09(run, plt, path):
+    st = run.nc("stats.nc")
+    snap = run.last_snapshot()
+    if st is None and snap is None:
+        return None
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5.5))
+    if st is not None:
+        cs = axes[0].contourf(st.x * 1e3, st.y * 1e3, st.u, levels=20)
+        fig.colorbar(cs, ax=axes[0], label="mean u (m/s)")
+        axes[0].set(ylabel="y (mm)", title="Fig. 9: time-mean u")
+    if snap is not None:
+        fl = snap["is_wall"] == 0
+        sc = axes[1].scatter(snap["points"][fl, 0] * 1e3, snap["points"][fl, 1] * 1e3, c=snap["p"][fl], s=2, cmap="viridis")
+        fig.colorbar(sc, ax=axes[1], label="p (Pa)")
+        axes[1].set(xlabel="x (mm)", ylabel="y (mm)", title=f"instantaneous pressure, t = {snap['time']:.2f} s")
+    return _save(fig, path)
+
+
+def fig10(run, plt, path):
+    prof = run.csv("profiles.csv")
+    if prof is None:
+        return None
+    c = run.case
+    H = _surface(run)
+    hd = c["bed.roughness_height"] if c["bed.drag"] else 0.0
+    tau_b = an.bed_shear_stress(c["fluid.density"], c["domain.gravity"], math.sin(math.atan(c["domain.slope"])), H, hd)
+    if tau_b <= 0:
+        return None
+    fig, ax = plt.subplots(figsize=(4.5, 5))
+    ax.plot(prof["tau_pa"] / tau_b, prof["y_m"] / H, "o", ms=3, label="SPH, laminar + SPS, time-averaged")
+    y = np.linspace(hd, H, 20)
+    ax.plot(an.linear_shear_stress(y, tau_b, H, hd) / tau_b, y / H, "-", label="τ_b (H − y)/(H − h_d)")
+    ax.set(xlabel="τ / τ_b", ylabel="y / H", title=f"Fig. 10: shear stress (τ_b = {tau_b:.2f} Pa)")
+    ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+def fig11(run, plt, path):
+    st = run.nc("stats.nc")
+    if st is None:
+        return None
+    fig, ax = plt.subplots(figsize=(7, 3))
+    cs = ax.contourf(st.x * 1e3, st.y * 1e3, st.tau, levels=20, cmap="magma")
+    fig.colorbar(cs, ax=ax, label="mean τ (Pa)")
+    ax.set(xlabel="x (mm)", ylabel="y (mm)", title="Fig. 11: time-mean shear stress")
+    return _save(fig, path)
+
+
+def fig14(run, plt, path):
+    prof = run.csv("profiles.csv")
+    us = _u_star(run)
+    if prof is None or us <= 0:
+        return None
+    H = _surface(run)
+    fig, ax = plt.subplots(figsize=(4.5, 5))
+    ax.plot(prof["u_rms_ms"] / us, prof["y_m"] / H, "o", ms=3, label="U_rms/u*, SPH")
+    ax.plot(prof["v_rms_ms"] / us, prof["y_m"] / H, "s", ms=3, label="V_rms/u*, SPH")
+    y = np.linspace(0, H, 50)
+    nu, nv = an.nezu_nakagawa(y, H)
+    ax.plot(nu, y / H, "-", label="2.30 exp(−y/H)")
+    ax.plot(nv, y / H, "--", label="1.27 exp(−y/H)")
+    ax.set(xlabel="turbulence intensity / u*", ylabel="y / H", title="Fig. 14: turbulence intensities")
+    ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+def fig15(run, plt, path):
+    sf = run.nc("surface.nc")
+    if sf is None or sf.sizes["time"] < 10:
+        return None
+    s = an.surface_statistics(sf.elevation.values)
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ax.bar(s["pdf_x_m"] * 1e3, s["pdf"] * 1e-3, width=(s["pdf_x_m"][1] - s["pdf_x_m"][0]) * 1e3, alpha=0.6, label="SPH")
+    ax.plot(s["pdf_x_m"] * 1e3, s["gauss_pdf"] * 1e-3, "k-", label=f"Gaussian, σ = {s['gauss_sigma_m'] * 1e3:.3f} mm")
+    ax.set(xlabel="h' (mm)", ylabel="PDF (1/mm)", title="Fig. 15: water-surface fluctuation")
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def fig16(run, plt, path):
+    sf = run.nc("surface.nc")
+    if sf is None or sf.sizes["time"] < 10:
+        return None
+    h = an.fluctuations(sf.elevation.values)
+    t, x = sf.time.values, sf.x.values
+    fig, ax = plt.subplots(figsize=(6, 4))
+    m = ax.pcolormesh(x * 1e3, t, h * 1e3, shading="auto", cmap="RdBu_r")
+    fig.colorbar(m, ax=ax, label="h' (mm)")
+    U = run.summary.get("depth_averaged_velocity_ms")
+    if U:
+        ax.plot(x * 1e3, t[0] + (x - x[0]) / U, "k--", label=f"slope of U = {U:.3f} m/s")
+        ax.set_ylim(t[0], t[-1])
+        ax.legend(fontsize=8, loc="upper left")
+    dt = float(np.median(np.diff(t)))
+    c = an.celerity(sf.elevation.values, x, dt, max_separation=0.06)
+    ax.set(xlabel="x (mm)", ylabel="t (s)", title=f"Fig. 16: space-time surface (celerity {c:.3f} m/s)")
+    return _save(fig, path)
+
+
+def fig17(run, plt, path):
+    sf = run.nc("surface.nc")
+    U = run.summary.get("depth_averaged_velocity_ms")
+    if sf is None or sf.sizes["time"] < 10 or not U:
+        return None
+    e, x = sf.elevation.values, sf.x.values
+    dt = float(np.median(np.diff(sf.time.values)))
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    for sep in (0.0, 0.0075, 0.015, 0.03, 0.045, 0.06):
+        j = int(np.argmin(np.abs(x - (x[0] + sep))))
+        if abs(x[j] - x[0] - sep) > 1e-9 + 0.5 * (x[1] - x[0]):
+            continue
+        tau, r = an.cross_correlation(e[:, 0], e[:, j], dt, max_lag=min(len(e) // 2, int(1.0 / dt)))
+        ax.plot(U * tau * 1e3, r, label=f"Δx = {sep * 1e3:g} mm")
+    ax.set(xlabel="spatial lag x_l = U τ (mm)", ylabel="R(τ)", title="Fig. 17: cross-correlation of surface gauges")
+    ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    tmp = path.parent / f".{path.name}.tmp.png"
+    fig.savefig(tmp, dpi=110)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
+FIGURES = [
+    ("fig07_velocity_time.png", fig07), ("fig08_velocity_profile.png", fig08), ("fig09_contours.png", fig09),
+    ("fig10_shear_stress.png", fig10), ("fig11_shear_contours.png", fig11), ("fig14_turbulence.png", fig14),
+    ("fig15_surface_pdf.png", fig15), ("fig16_space_time.png", fig16), ("fig17_cross_correlation.png", fig17),
+]
+
+ROWS = [
+    ("depth_averaged_velocity_ms", "Depth-averaged velocity U", "m/s", "reference.mean_velocity", 1.0),
+    ("water_depth_mm", "Water depth h_w above the datum (∇·r gauges)", "mm", "reference.depth", 1e3),
+    ("water_depth_particles_mm", "Water depth h_w (highest particle + Δx/2)", "mm", "reference.depth", 1e3),
+    ("surface_sigma_mm", "σ of the surface fluctuation", "mm", "reference.surface_sigma", 1e3),
+    ("bed_shear_stress_pa", "Bed shear stress at the sphere tops (laminar + SPS)", "Pa", None, 1.0),
+    ("fitted_ks_mm", "Fitted k_s (log law)", "mm", "reference.hydraulic_roughness", 1e3),
+    ("velocity_msep_pct", "MSEP against the reference log law", "%", None, 1.0),
+    ("steady_time_s", "Steady state reached at", "s", None, 1.0),
+]
+
+
+def write_report(directory: str | Path) -> Path:
+    run = Run(Path(directory))
+    out = run.dir / "report"
+    out.mkdir(exist_ok=True)
+    plt = _plt()
+    made = []
+    for name, fn in FIGURES:
+        try:
+            p = fn(run, plt, out / name)
+        except (ValueError, KeyError, IndexError) as e:  # a figure the data cannot support
+            p, name = None, f"{name} ({e})"
+        if p is not None:
+            made.append(p.name)
+    rows = []
+    for key, label, unit, ref_key, scale in ROWS:
+        v = run.summary.get(key)
+        ref = run.case[ref_key] * scale if ref_key and run.case[ref_key] else None
+        err = f"{100 * (v / ref - 1):+.1f} %" if v is not None and ref else ""
+        fmt = lambda z: "–" if z is None else (f"{z:.4g}" if isinstance(z, float) else str(z))  # noqa: E731
+        rows.append(f"<tr><td>{html.escape(label)}</td><td>{unit}</td><td>{fmt(v)}</td><td>{fmt(ref)}</td><td>{err}</td></tr>")
+    s = run.summary
+    info = f"{html.escape(run.case.name)}: {s['n_fluid']} fluid + {s['n_wall']} wall particles, Δx = {run.case['numerics.dx'] * 1e3:g} mm, t = 0-{s['t_end_s']:.3g} s, {s['steps']} steps, {s['wall_time_s']:.0f} s wall, status {s['status']}"
+    imgs = "\n".join(f'<figure><img src="{m}" alt="{m}"><figcaption>{m}</figcaption></figure>' for m in made)
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>flumesph report: {html.escape(run.case.name)}</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px}}figure{{display:inline-block;margin:8px}}img{{max-width:520px}}</style>
+</head><body>
+<h1>flumesph report: {html.escape(run.case.name)}</h1>
+<p>{info}</p>
+<h2>Numbers</h2>
+<table><tr><th>quantity</th><th>unit</th><th>this run</th><th>measured (paper tables)</th><th>difference</th></tr>
+{''.join(rows)}
+</table>
+<h2>Figures</h2>
+{imgs}
+</body></html>
+"""
+    path = out / "index.html"
+    write_atomic(path, page)
+    return path

@@ -1,0 +1,87 @@
+"""Water-surface gauges by particle divergence (paper Eq. 22, physics.md section 3).
+
+At each gauge x, ∇·r (2 inside the fluid in 2D, falling through the surface as the kernel
+support empties) is evaluated by the core's probe on points `surface.resolution` apart on
+a vertical line through the surface region; the elevation is the point where ∇·r is
+closest to `surface.threshold` (1.4). The line spans 2Δx below to 1Δx above the highest
+fluid particle near the gauge, so it always brackets the crossing. Sampled every
+`surface.interval` (50 Hz) inside the statistics window.
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from .simulation import Simulation
+
+
+class SurfaceGauges:
+    def __init__(self, case) -> None:
+        self.case = case
+        self.dx = case["numerics.dx"]
+        self.h = case.h
+        self.x = np.arange(case["surface.x_start"], case["surface.x_end"] + 1e-12, case["surface.spacing"])
+        self.res = case["surface.resolution"]
+        self.threshold = case["surface.threshold"]
+        self.offsets = np.arange(-2 * self.dx, self.dx + 1e-12, self.res)
+        self.t: list[float] = []
+        self.elevation: list[np.ndarray] = []
+
+    def measure(self, sim: "Simulation") -> np.ndarray:
+        """Elevations (m above the flume bed) at the gauges now."""
+        p = sim.particles()
+        fluid = ~p["is_wall"].astype(bool)
+        x, y = p["x"][fluid], p["y"][fluid]
+        L = sim.case["domain.length"]
+        top = np.empty(len(self.x))
+        for i, xg in enumerate(self.x):  # 65 gauges: a loop over gauges, not particles
+            d = np.abs((x - xg + 0.5 * L) % L - 0.5 * L)
+            near = d < self.h
+            top[i] = y[near].max() if near.any() else y.max()
+        Y = top[:, None] + self.offsets[None, :]
+        X = np.broadcast_to(self.x[:, None], Y.shape)
+        q = sim.probe(X.ravel(), Y.ravel())
+        div = np.nan_to_num(q["div_r"].reshape(Y.shape), nan=0.0)
+        k = np.argmin(np.abs(div - self.threshold), axis=1)
+        return Y[np.arange(len(self.x)), k]
+
+    def sample(self, sim: "Simulation") -> None:
+        self.t.append(sim.time)
+        self.elevation.append(self.measure(sim))
+
+    def array(self) -> np.ndarray:
+        return np.array(self.elevation) if self.elevation else np.empty((0, len(self.x)))
+
+    def dataset(self):
+        """surface.nc content as an xarray Dataset (time × gauge)."""
+        import xarray as xr
+
+        e = self.array()
+        return xr.Dataset(
+            {"elevation": (("time", "x"), e, {"units": "m", "long_name": "water-surface elevation above the flume bed (∇·r method)"})},
+            coords={
+                "time": ("time", np.array(self.t), {"units": "s", "long_name": "simulated time"}),
+                "x": ("x", self.x, {"units": "m", "long_name": "gauge position"}),
+            },
+            attrs={
+                "datum_m": self.case.datum,
+                "threshold": self.threshold,
+                "resolution_m": self.res,
+                "case": self.case.name,
+                "Conventions": "CF-1.8",
+                "source": "flumesph",
+            },
+        )
+
+    def summary(self) -> dict:
+        e = self.array()
+        if len(e) < 2:
+            return {}
+        fluct = e - e.mean(axis=0)
+        return {
+            "water_depth_mm": float(1e3 * (e.mean() - self.case.datum)),
+            "surface_sigma_mm": float(1e3 * fluct.std()),
+            "surface_samples": int(len(e)),
+        }

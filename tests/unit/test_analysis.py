@@ -1,0 +1,60 @@
+"""flumesph.analysis against inputs with known answers."""
+import numpy as np
+import pytest
+
+from flumesph import analysis as an
+
+
+def test_log_law_fits_recover_ks_and_u_star():
+    y = np.linspace(0.004, 0.04, 40)
+    u = an.log_law(y, 0.045, 0.028)
+    assert an.fit_ks(y, u, 0.045) == pytest.approx(0.028, rel=1e-12)
+    u_star, ks = an.fit_log_law(y, u)
+    assert (u_star, ks) == (pytest.approx(0.045, rel=1e-10), pytest.approx(0.028, rel=1e-9))
+
+
+def test_msep_and_gradient_and_depth_average():
+    y = np.linspace(0, 1, 101)
+    assert an.msep(np.full(5, 1.1), np.ones(5)) == pytest.approx(1.0)
+    assert np.allclose(an.velocity_gradient(y, 3 * y**2)[1:-1], 6 * y[1:-1], atol=1e-3)
+    assert an.depth_average(y, 2 * y, 0.0, 1.0) == pytest.approx(1.0)
+
+
+def test_shear_stress_laws():
+    tau_b = an.bed_shear_stress(1000, 9.81, 0.004, 0.046, 0.01)
+    assert tau_b == pytest.approx(1000 * 9.81 * 0.004 * 0.036)
+    lin = an.linear_shear_stress(np.array([0.01, 0.028, 0.046]), tau_b, 0.046, 0.01)
+    assert lin == pytest.approx([tau_b, tau_b / 2, 0.0])
+    urms, vrms = an.nezu_nakagawa(np.array([0.0, 0.046]), 0.046)
+    assert urms == pytest.approx([2.30, 2.30 / np.e]) and vrms == pytest.approx([1.27, 1.27 / np.e])
+
+
+def test_surface_statistics_of_a_gaussian_signal():
+    rng = np.random.default_rng(1)
+    sigma = 0.4e-3
+    e = 0.05 + rng.normal(0, sigma, size=(4000, 5))
+    s = an.surface_statistics(e)
+    # 20 000 samples: the standard error of σ is σ/√(2n) ≈ 0.5 %
+    assert s["sigma_m"] == pytest.approx(sigma, rel=0.02)
+    assert s["gauss_sigma_m"] == pytest.approx(sigma, rel=0.02)
+    assert s["mean_m"] == pytest.approx(0.05, abs=2e-5)
+    assert np.trapezoid(s["pdf"], s["pdf_x_m"]) == pytest.approx(1.0, rel=0.05)
+    assert abs(s["skewness"]) < 0.1 and s["kurtosis"] == pytest.approx(3.0, abs=0.15)
+
+
+def test_travelling_pattern_gives_its_celerity_and_lag():
+    """h(x, t) = f(x − c t) + noise with f a smooth random (broadband) pattern: the
+    correlation peak between gauges Δx apart sits at τ = Δx/c, i.e. at the spatial lag
+    x_l = c τ = Δx."""
+    c, dt = 0.3, 0.02
+    t = np.arange(0, 20, dt)
+    x = np.arange(0.02, 0.18, 0.0075)
+    rng = np.random.default_rng(2)
+    s = np.linspace(-7.0, 1.0, 16001)  # 0.5 mm grid of x − c t
+    f = np.convolve(rng.normal(size=s.size), np.exp(-0.5 * (np.arange(-200, 201) * 0.0005 / 0.01) ** 2), mode="same")
+    e = 1e-4 * np.interp(x[None, :] - c * t[:, None], s, f) + 1e-5 * rng.normal(size=(len(t), len(x)))
+    assert an.celerity(e, x, dt, max_separation=0.06) == pytest.approx(c, rel=0.05)
+    tau, r = an.cross_correlation(e[:, 0], e[:, 4], dt, max_lag=100)
+    assert c * tau[np.argmax(r)] == pytest.approx(x[4] - x[0], abs=c * dt)
+    tau0, r0 = an.cross_correlation(e[:, 0], e[:, 0], dt, max_lag=10)
+    assert r0[tau0 == 0][0] == pytest.approx(1.0)

@@ -1,0 +1,75 @@
+"""The surface finder on a lattice with a known surface, the run-directory outputs that
+xarray/pandas open, and `flumesph report` on a tiny run."""
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from flumesph import Case, Simulation
+from flumesph.surface import SurfaceGauges
+
+
+def lattice(dx=0.003):
+    """Condition-1 geometry at rest: the fluid is a square lattice whose top row sits at
+    y_top; its geometric surface is y_top + Δx/2 (each particle fills a Δx × Δx cell)."""
+    case = Case.preset("condition-1").with_overrides({"numerics.dx": dx, "initial.velocity": 0.0, "domain.slope": 0.0, "bed.drag": False, "turbulence.model": "none"})
+    return case, Simulation(case)
+
+
+@pytest.mark.parametrize("dx", [0.003, 0.0015])
+def test_surface_finder_on_a_lattice(dx):
+    case, sim = lattice(dx)
+    p = sim.particles()
+    top = p["y"][~p["is_wall"]].max()
+    # ∇·r is 1 where the kernel support is half full: at the geometric surface exactly
+    g = SurfaceGauges(case.with_overrides({"surface.threshold": 1.0}))
+    assert np.all(np.abs(g.measure(sim) - (top + dx / 2)) < 0.1 * dx)
+    # the paper's threshold 1.4 sits a third of a spacing below the top row (measured
+    # on this lattice, h = 1.5Δx cubic spline): a known, resolution-proportional offset
+    g14 = SurfaceGauges(case)
+    assert np.all(np.abs(g14.measure(sim) - (top - 0.33 * dx)) < 0.1 * dx)
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rep") / "run"
+    case = Case.preset("condition-1").with_overrides({
+        "numerics.dx": 0.003, "initial.velocity": "column", "time.t_end": 0.3, "statistics.start": 0.1,
+        "output.snapshot_interval": 0.15, "output.timeseries_interval": 0.01,
+    })
+    Simulation(case, out=out).run()
+    return out
+
+
+def test_outputs_open_in_xarray_and_pandas(tiny_run):
+    import pandas as pd
+
+    st = xr.open_dataset(tiny_run / "stats.nc")
+    assert st.u.attrs["units"] == "m/s" and st.y.attrs["units"] == "m" and st.u.dims == ("y", "x")
+    sf = xr.open_dataset(tiny_run / "surface.nc")
+    assert sf.elevation.dims == ("time", "x") and sf.sizes["x"] == 65 and sf.elevation.attrs["units"] == "m"
+    assert np.all(np.diff(sf.time.values) > 0)
+    prof = pd.read_csv(tiny_run / "profiles.csv")
+    assert {"y_m", "u_ms", "tau_pa", "column_u_ms"} <= set(prof.columns)
+    ts = pd.read_csv(tiny_run / "timeseries.csv")
+    assert ts["time_s"].is_monotonic_increasing
+
+
+def test_report_renders_every_figure(tiny_run):
+    r = subprocess.run([sys.executable, "-m", "flumesph", "report", str(tiny_run)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    page = (tiny_run / "report" / "index.html").read_text()
+    images = re.findall(r'<img src="([^"]+)"', page)
+    assert len(images) == 9, images
+    for name in images:
+        data = (tiny_run / "report" / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
+    assert "Depth-averaged velocity" in page and "0.28" in page  # the measured U beside the run's
+
+
+def test_report_of_a_non_run_directory_is_a_clear_error(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "flumesph", "report", str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode == 2 and "not a run directory" in r.stderr
