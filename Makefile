@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: setup build run test test-rust test-python test-slow bench clean
+.PHONY: setup build run test test-rust test-python test-slow bench validate clean
 
 setup: $(STAMP)
 
@@ -18,10 +18,13 @@ $(STAMP): requirements-dev.txt
 build: setup
 	$(VENV)/bin/maturin develop --release -q
 
-# The main job, for now: a short run of the paper's smooth-bed channel and its outputs.
+# The main job: laboratory condition 1 at a coarse Δx = 3 mm, started from the 1D column
+# profile, 4 s of flow (about 3 min here), then its report.
 run: build
-	$(VENV)/bin/flumesph run flume --out runs/flume --force --set time.t_end=0.1 --set output.snapshot_interval=0.02
-	@echo "outputs: runs/flume (summary.json, timeseries.csv, snapshots/particles.pvd for ParaView)"
+	$(VENV)/bin/flumesph run condition-1 --out runs/condition-1-quick --force --set numerics.dx=0.003 \
+		--set 'initial.velocity="column"' --set time.t_end=4.0 --set output.snapshot_interval=1.0
+	$(VENV)/bin/flumesph report runs/condition-1-quick
+	@echo "report: runs/condition-1-quick/report/index.html"
 
 test: build test-rust test-python
 
@@ -34,6 +37,9 @@ test-python: build
 # Long validation runs (opt-in).
 test-slow: build
 	$(PY) -m pytest -q -m slow
+
+validate: build
+	$(VENV)/bin/flumesph validate --quick
 
 bench: build
 	$(VENV)/bin/flumesph bench --case flume

@@ -135,3 +135,21 @@ def celerity(elevation: np.ndarray, x: np.ndarray, dt: float, max_separation: fl
     if not len(seps) or not np.any(lags != 0):
         return float("nan")
     return float(np.sum(seps * seps) / np.sum(seps * lags))
+
+
+# exact solutions (physics.md section 4) ----------------------------------------------------
+def poiseuille_series(y: np.ndarray, t: float, F: float, L: float, nu: float, terms: int = 100) -> np.ndarray:
+    """Transient plane Poiseuille flow (Morris, Fox & Zhu 1997), walls at y = 0 and L,
+    body force F, from rest: v_x(y, t), m/s."""
+    y = np.asarray(y, dtype=float)
+    u = F / (2 * nu) * y * (L - y)
+    for n in range(terms):
+        m = 2 * n + 1
+        u = u - 4 * F * L**2 / (nu * np.pi**3 * m**3) * np.sin(np.pi * y * m / L) * np.exp(-(m**2) * np.pi**2 * nu * t / L**2)
+    return u
+
+
+def incline_profile(y: np.ndarray, g_sin: float, nu: float, depth: float) -> np.ndarray:
+    """Laminar free-surface flow down an incline: u = (g sinθ/ν)(H y − y²/2), m/s."""
+    y = np.asarray(y, dtype=float)
+    return g_sin / nu * (depth * y - y**2 / 2)

@@ -253,6 +253,13 @@ class Case:
         return u / (2 * g * slope)
 
     @property
+    def gauge_range(self) -> tuple[float, float]:
+        """(first, last) surface-gauge position, m, with "auto" resolved."""
+        L = self["domain.length"]
+        a, b = self["surface.x_start"], self["surface.x_end"]
+        return (0.1 * L if a == "auto" else float(a), 0.9 * L if b == "auto" else float(b))
+
+    @property
     def statistics_start(self) -> float:
         """The resolved start of the statistics window, s (see statistics.start)."""
         v = self["statistics.start"]
@@ -343,9 +350,10 @@ class Case:
             if any(b <= a for a, b in zip(ys, ys[1:])):
                 raise CaseError("initial.profile_y must be strictly increasing")
         if kind == "flume" and v["surface.gauges"]:
-            if not (v["surface.x_start"] <= v["surface.x_end"] <= v["domain.length"] + 1e-12):
+            x0, x1 = self.gauge_range
+            if not (x0 <= x1 <= v["domain.length"] + 1e-12):
                 raise CaseError(
-                    f"surface gauges from surface.x_start ({v['surface.x_start']:g} m) to surface.x_end ({v['surface.x_end']:g} m) "
+                    f"surface gauges from surface.x_start ({x0:g} m) to surface.x_end ({x1:g} m) "
                     f"must lie inside the flume [0, domain.length = {v['domain.length']:g} m], start ≤ end"
                 )
         start = v["statistics.start"]

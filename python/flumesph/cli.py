@@ -63,7 +63,9 @@ def _parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("report", help="write DIR/report/index.html")
     rep.add_argument("dir")
     v = sub.add_parser("validate", help="run the validation set and print the table")
-    v.add_argument("--quick", action="store_true")
+    v.add_argument("--quick", action="store_true", help="Δx = 3 mm from the column profile, 1 s per condition (about 10 min here)")
+    v.add_argument("--out", default="runs/validate", help="where the runs and the tables go (default runs/validate)")
+    v.add_argument("--no-progress", action="store_true")
     b = sub.add_parser("bench", help="throughput as JSON")
     b.add_argument("--case", default="flume")
     b.add_argument("--steps", type=int, default=500, help="steps per timed segment (default 500)")
@@ -220,19 +222,20 @@ def _cmd_column(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from .validation import run_validation, table_markdown
+
+    rows = run_validation(Path(args.out), quick=args.quick, progress=not args.no_progress)
+    print(table_markdown(rows))
+    print(f"tables: {Path(args.out) / 'validation.csv'}, {Path(args.out) / 'validation.md'}")
+    return 0
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from .report import write_report
 
     print(write_report(args.dir))
     return 0
-
-
-def _not_yet(what: str, issue: int):
-    def run(_: argparse.Namespace) -> int:
-        print(f"error: flumesph {what} is not implemented yet (issue #{issue})", file=sys.stderr)
-        return 1
-
-    return run
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -243,7 +246,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "bench": _cmd_bench,
         "column": _cmd_column,
         "report": _cmd_report,
-        "validate": _not_yet("validate", 4),
+        "validate": _cmd_validate,
     }
     try:
         return commands[args.command](args)

@@ -121,8 +121,8 @@ FIELDS: tuple[Field, ...] = (
     F("statistics.dy", "float", 0.0005, "m", "Vertical spacing of the statistics grid (profiles and stats.nc).", low=1e-6, high=1.0),
     # water-surface gauges (paper Eq. 22)
     F("surface.gauges", "bool", True, "", "Water-surface gauges by the ∇·r method (flume cases): time series in surface.nc, σ and depth in summary.json."),
-    F("surface.x_start", "float", 0.02, "m", "First gauge position.", low=0.0, high=100.0),
-    F("surface.x_end", "float", 0.18, "m", "Last gauge position (at most domain.length).", low=0.0, high=100.0),
+    F("surface.x_start", "float-or-choice", "auto", "m", "First gauge position; \"auto\": 0.1 × domain.length (0.02 m in the paper's 0.2 m flume).", low=0.0, high=100.0, choices=("auto",)),
+    F("surface.x_end", "float-or-choice", "auto", "m", "Last gauge position (at most domain.length); \"auto\": 0.9 × domain.length (0.18 m).", low=0.0, high=100.0, choices=("auto",)),
     F("surface.spacing", "float", 0.0025, "m", "Distance between gauges.", low=1e-5, low_open=False, high=100.0),
     F("surface.interval", "float", 0.02, "s", "Sampling interval of the gauges (0.02 s: the paper's 50 Hz).", low=1e-6, high=1e6),
     F("surface.resolution", "float", 2.0e-5, "m", "Spacing of the ∇·r points through the surface region (the paper's 0.02 mm).", low=1e-7, high=0.01),

@@ -22,7 +22,8 @@ class SurfaceGauges:
         self.case = case
         self.dx = case["numerics.dx"]
         self.h = case.h
-        self.x = np.arange(case["surface.x_start"], case["surface.x_end"] + 1e-12, case["surface.spacing"])
+        x0, x1 = case.gauge_range
+        self.x = np.arange(x0, x1 + 1e-12, case["surface.spacing"])
         self.res = case["surface.resolution"]
         self.threshold = case["surface.threshold"]
         self.offsets = np.arange(-2 * self.dx, self.dx + 1e-12, self.res)

@@ -2,6 +2,7 @@
 1D column model: the rows of docs/validation.md and of `flumesph validate`."""
 from __future__ import annotations
 
+import io
 import json
 import math
 from pathlib import Path
@@ -107,4 +108,105 @@ def markdown(rows: list[dict[str, Any]]) -> str:
             f"| {_f(r['measured_depth_mm'], '.1f')} | {_f(r['sph_depth_mm'], '.1f')} | {_f(r['depth_error_pct'], '+.1f')} | {_f(r['msep_pct'], '.2f')} "
             f"| {_f(r['fitted_ks_mm'], '.1f')} | {r['table1_ks_mm']:.0f} | {_f(r['tau_linear_rms_pct'], '.1f')} |"
         )
+    return "\n".join(lines) + "\n"
+
+
+# the validation set (`flumesph validate`) ------------------------------------------------------
+def _exact_rows(quick: bool) -> list[dict[str, Any]]:
+    from . import analysis as an
+    from .simulation import Simulation
+
+    rows = []
+    case = Case.preset("poiseuille")
+    sim = Simulation(case)
+    F, L, nu = case["body_force.x"], case["domain.height"], case["fluid.viscosity"]
+    errs = []
+    for t in ((0.1, 0.5) if quick else (0.05, 0.1, 0.2, 0.5, 1.0)):
+        sim.advance_to(t)
+        p = sim.particles()
+        f = ~p["is_wall"]
+        ex = an.poiseuille_series(p["y"][f], sim.time, F, L, nu)
+        errs.append(float(np.sqrt(np.mean((p["u"][f] - ex) ** 2)) / ex.max()))
+    rows.append({"check": "Poiseuille, L2 error / u_max (max over times)", "measured": "series solution", "simulated": 100 * max(errs), "unit": "%", "target": "< 3", "pass": max(errs) < 0.03})
+    case = Case.preset("incline")
+    sim = Simulation(case)
+    sim.advance_to(0.3)
+    p = sim.particles()
+    f = ~p["is_wall"]
+    H = round(case["domain.depth"] / case["numerics.dx"]) * case["numerics.dx"]
+    ex = an.incline_profile(p["y"][f], case.gravity_vector()[0], case["fluid.viscosity"], H)
+    e = float(np.sqrt(np.mean((p["u"][f] - ex) ** 2)) / ex.max())
+    rows.append({"check": "Laminar incline, L2 error / u_max at 0.3 s", "measured": "exact profile", "simulated": 100 * e, "unit": "%", "target": "< 5", "pass": e < 0.05})
+    case = Case.preset("still-water")
+    sim = Simulation(case)
+    sim.advance_to(1.0)
+    ys = np.linspace(0.01, 0.04, 7)
+    q = sim.probe(np.full_like(ys, 0.05), ys)
+    exact = case["fluid.density"] * 9.81 * (0.05 - ys)
+    e = float(np.max(np.abs(q["p"] - exact) / exact))
+    rows.append({"check": "Still water, max relative error of P against ρ₀g(H − y) at 1 s", "measured": "hydrostatic", "simulated": 100 * e, "unit": "%", "target": "< 4", "pass": e < 0.04})
+    return rows
+
+
+def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progress: bool = True) -> list[dict[str, Any]]:
+    """Runs the exact-solution checks and the 8 conditions (quick: Δx = 3 mm from the
+    column profile, 1 s; full: the presets as they are, 120 s each), writes out/validation.csv
+    and out/validation.md, and returns the rows."""
+    from .simulation import Simulation
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = _exact_rows(quick)
+    for n in conditions:
+        case = Case.preset(f"condition-{n}")
+        if quick:
+            case = case.with_overrides({"numerics.dx": 0.003, "initial.velocity": "column", "time.t_end": 1.0, "statistics.start": 0.5, "output.snapshot_interval": 0.5})
+        run_dir = out / case.name
+        s = Simulation(case, out=run_dir, force=True).run(progress=progress)
+        ref_u = case["reference.mean_velocity"]
+        u = s["depth_averaged_velocity_ms"]
+        rows.append({"check": f"{case.name}: depth-averaged velocity", "measured": ref_u, "simulated": u, "unit": "m/s", "target": "within 5 %",
+                     "pass": u is not None and abs(u / ref_u - 1) < VELOCITY_TARGET_PCT / 100, "error_pct": None if u is None else 100 * (u / ref_u - 1)})
+        col = solve_case(case).depth_averaged_velocity_ms
+        rows.append({"check": f"{case.name}: column-model velocity", "measured": ref_u, "simulated": col, "unit": "m/s", "target": "within 5 %",
+                     "pass": abs(col / ref_u - 1) < VELOCITY_TARGET_PCT / 100, "error_pct": 100 * (col / ref_u - 1)})
+        ref_h = case["reference.depth"]
+        if ref_h and s.get("water_depth_mm") is not None:
+            rows.append({"check": f"{case.name}: water depth (∇·r gauges)", "measured": 1e3 * ref_h, "simulated": s["water_depth_mm"], "unit": "mm", "target": "within 5 %",
+                         "pass": abs(s["water_depth_mm"] / (1e3 * ref_h) - 1) < DEPTH_TARGET_PCT / 100, "error_pct": 100 * (s["water_depth_mm"] / (1e3 * ref_h) - 1)})
+        if s.get("velocity_msep_pct") is not None:
+            rows.append({"check": f"{case.name}: MSEP of the profile against the log law", "measured": "log law (Table 1 k_s, u*)", "simulated": s["velocity_msep_pct"], "unit": "%",
+                         "target": "< 1.7 (paper)", "pass": s["velocity_msep_pct"] < 1.7})
+    write_tables(rows, out)
+    return rows
+
+
+def write_tables(rows: list[dict[str, Any]], out: Path) -> None:
+    import csv
+
+    from .output import write_atomic
+
+    cols = ["check", "measured", "simulated", "unit", "error_pct", "target", "pass"]
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=cols)
+    w.writeheader()
+    for r in rows:
+        w.writerow({c: r.get(c) for c in cols})
+    write_atomic(out / "validation.csv", buf.getvalue())
+    write_atomic(out / "validation.md", table_markdown(rows))
+
+
+def table_markdown(rows: list[dict[str, Any]]) -> str:
+    def f(v):
+        if v is None:
+            return "–"
+        if isinstance(v, bool):
+            return "pass" if v else "**miss**"
+        if isinstance(v, float):
+            return f"{v:.4g}"
+        return str(v)
+
+    lines = ["| check | measured | simulated | unit | error % | target | result |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['check']} | {f(r['measured'])} | {f(r['simulated'])} | {r['unit']} | {f(r.get('error_pct'))} | {r['target']} | {f(r['pass'])} |")
     return "\n".join(lines) + "\n"

@@ -5,15 +5,7 @@ import numpy as np
 import pytest
 
 from flumesph import Case, Simulation
-
-
-def poiseuille_series(y, t, F, L, nu, terms=100):
-    """Morris, Fox & Zhu (1997) transient plane Poiseuille flow, walls at y = 0 and L."""
-    u = F / (2 * nu) * y * (L - y)
-    for n in range(terms):
-        m = 2 * n + 1
-        u -= 4 * F * L**2 / (nu * np.pi**3 * m**3) * np.sin(np.pi * y * m / L) * np.exp(-(m**2) * np.pi**2 * nu * t / L**2)
-    return u
+from flumesph.analysis import poiseuille_series
 
 
 def test_poiseuille_matches_the_series_solution():
