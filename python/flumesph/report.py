@@ -47,6 +47,11 @@ class Run:
         p = self.dir / name
         return xr.load_dataset(p) if p.exists() else None
 
+    def gauges(self, min_samples: int = 10):
+        """surface.nc if it holds enough samples for statistics, else None."""
+        sf = self.nc("surface.nc")
+        return sf if sf is not None and sf.sizes["time"] >= min_samples else None
+
     def last_snapshot(self):
         snaps = sorted((self.dir / "snapshots").glob("particles_*.vtp"))
         return read_vtp(snaps[-1]) if snaps else None
@@ -174,8 +179,8 @@ def fig14(run, plt, path):
 
 
 def fig15(run, plt, path):
-    sf = run.nc("surface.nc")
-    if sf is None or sf.sizes["time"] < 10:
+    sf = run.gauges()
+    if sf is None:
         return None
     s = an.surface_statistics(sf.elevation.values)
     fig, ax = plt.subplots(figsize=(5, 3.5))
@@ -187,8 +192,8 @@ def fig15(run, plt, path):
 
 
 def fig16(run, plt, path):
-    sf = run.nc("surface.nc")
-    if sf is None or sf.sizes["time"] < 10:
+    sf = run.gauges()
+    if sf is None:
         return None
     h = an.fluctuations(sf.elevation.values)
     t, x = sf.time.values, sf.x.values
@@ -207,9 +212,9 @@ def fig16(run, plt, path):
 
 
 def fig17(run, plt, path):
-    sf = run.nc("surface.nc")
+    sf = run.gauges()
     U = run.summary.get("depth_averaged_velocity_ms")
-    if sf is None or sf.sizes["time"] < 10 or not U:
+    if sf is None or not U:
         return None
     e, x = sf.elevation.values, sf.x.values
     dt = float(np.median(np.diff(sf.time.values)))
