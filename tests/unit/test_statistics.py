@@ -1,0 +1,49 @@
+"""The in-run statistics against NumPy on the stored samples, and the probe's Shepard
+interpolation on a linear field (exact where the lattice is symmetric about the point)."""
+import numpy as np
+import pytest
+
+from flumesph import Case, Simulation
+from flumesph.statistics import FlumeStatistics
+
+
+def test_accumulators_match_numpy_on_the_samples(monkeypatch):
+    samples = []
+    real = FlumeStatistics.sample
+
+    def recording(self, sim):
+        out = real(self, sim)
+        if sim.time >= self.start:
+            X, Y = np.meshgrid(self.px, self.py)
+            samples.append(sim.probe(X.ravel(), Y.ravel()))
+        return out
+
+    monkeypatch.setattr(FlumeStatistics, "sample", recording)
+    case = Case.preset("condition-1").with_overrides({"numerics.dx": 0.003, "initial.velocity": "column", "time.t_end": 0.06, "statistics.start": 0.02, "statistics.interval": 0.004, "surface.gauges": False})
+    sim = Simulation(case)
+    sim.run()
+    f = sim.statistics.fields()
+    u = np.array([q["u"] for q in samples])
+    v = np.array([q["v"] for q in samples])
+    wet = np.array([(q["shepard"] > 0.5) & np.isfinite(q["u"]) for q in samples]).all(axis=0)
+    shape = f["u"].shape
+    assert sim.statistics.samples == len(samples) >= 10
+    for name, ref in (("u", u.mean(0)), ("v", v.mean(0)), ("u_var", u.var(0)), ("v_var", v.var(0)), ("uv_cov", (u * v).mean(0) - u.mean(0) * v.mean(0))):
+        got = f[name].ravel()[wet]
+        # running sums of squares minus squared means: rounding ~1e-16 · u² / var
+        assert np.allclose(got, ref[wet], rtol=1e-9, atol=1e-12), name
+    assert f["u"].shape == shape
+
+
+def test_probe_is_exact_for_a_linear_field_on_lattice_symmetric_points():
+    """u(y) = c·y laid out on the lattice (initial profile): at particle positions and at
+    midpoints between rows, the kernel weights are symmetric about the point, so Shepard
+    interpolation returns c·y to rounding."""
+    c = 5.0
+    case = Case.preset("incline").with_overrides({"initial.velocity": "profile", "initial.profile_y": [0.0, 0.02], "initial.profile_u": [0.0, c * 0.02]})
+    sim = Simulation(case)
+    dx = case["numerics.dx"]
+    y = np.array([0.0075, 0.008, 0.0085, 0.010, 0.0125])  # rows at (k + ½)Δx and midpoints, away from bed and surface
+    q = sim.probe(np.full(y.size, 0.0105), y)
+    assert np.allclose(q["u"], c * y, rtol=1e-12, atol=1e-15), q["u"] - c * y
+    assert dx == 0.001
