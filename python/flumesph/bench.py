@@ -39,6 +39,7 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "particle_steps_per_s": {},
         "particle_steps_per_s_median": {},
         "ms_per_step": {},
+        "active_threads": {},
         "stages_s": {},
     }
     for t in threads:
@@ -66,4 +67,5 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         results["particle_steps_per_s_median"][str(t)] = statistics.median(rates)
         results["ms_per_step"][str(t)] = 1e3 * best[0] / steps
         results["stages_s"][str(t)] = best[1]
+        results["active_threads"][str(t)] = sim._solver.active_threads
     return results

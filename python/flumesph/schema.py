@@ -88,6 +88,7 @@ FIELDS: tuple[Field, ...] = (
     F("numerics.neighbour_skin", "float", 0.05, "-", "Verlet-list skin as a fraction of the support 2h.", low=0.0, high=1.0),
     F("numerics.dt_min", "float", 1.0e-9, "s", "A time step below this is reported as a blow-up.", low=0.0, low_open=True, high=1.0),
     F("numerics.density_band", "float", 0.2, "-", "A density outside ρ₀(1 ± band) is reported as a blow-up.", low=0.0, low_open=True, high=10.0),
+    F("numerics.adaptive_threads", "bool", True, "", "Measure the thread pool against a single thread during the run and use the faster (a busy machine can make one thread faster); results are the same bits either way."),
     F("numerics.threads", "int", 0, "-", "Worker threads (0: all cores).", low=0, high=1024),
     # turbulence
     F("turbulence.model", "choice", "none", "", "Sub-particle-scale closure.", choices=("none", "smagorinsky", "mixing-length")),

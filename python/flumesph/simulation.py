@@ -74,6 +74,7 @@ def core_config(case: Case) -> dict[str, Any]:
         "periodic_length": None,
         "neighbour_skin": case["numerics.neighbour_skin"],
         "threads": case["numerics.threads"],
+        "adaptive_threads": case["numerics.adaptive_threads"],
     }
 
 
@@ -397,6 +398,7 @@ class Simulation:
             "wall_time_s": self.wall_time_s,
             "particle_steps_per_s": n * self.steps / self.wall_time_s if self.wall_time_s > 0 else None,
             "threads": self._solver.threads,
+            "active_threads": self._solver.active_threads,
             "precision": PRECISION,
             "statistics_start_s": None,
             "depth_averaged_velocity_ms": None,

@@ -102,6 +102,7 @@ fn digest(bytes: &[u8]) -> u64 {
 fn config_digest(solver: &Solver) -> u64 {
     let mut c = solver.config.clone();
     c.threads = 0; // the thread count may change between save and restore
+    c.adaptive_threads = true;
     // Debug prints every float in its shortest round-trip form, so equal configs give equal text.
     digest(format!("{c:?}").as_bytes())
 }

@@ -103,6 +103,10 @@ pub struct BedDragConfig {
     pub resolution_independent: bool,
 }
 
+fn default_true() -> bool {
+    true
+}
+
 impl Default for BedDragConfig {
     fn default() -> Self {
         BedDragConfig {
@@ -167,6 +171,10 @@ pub struct SolverConfig {
     pub neighbour_skin: Real,
     /// Worker threads (0: all cores).
     pub threads: usize,
+    /// Measure the full pool against a single thread during the run and use the faster
+    /// (see threads.rs); the results are the same bits either way.
+    #[serde(default = "default_true")]
+    pub adaptive_threads: bool,
 }
 
 impl SolverConfig {
@@ -209,6 +217,7 @@ impl SolverConfig {
             periodic_length: None,
             neighbour_skin: 0.05,
             threads: 0,
+            adaptive_threads: true,
         }
     }
 

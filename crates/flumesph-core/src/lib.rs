@@ -21,6 +21,7 @@ pub mod probe;
 pub mod solver;
 pub mod state;
 pub mod tensile;
+pub mod threads;
 pub mod timestep;
 pub mod turbulence;
 pub mod viscosity;

@@ -1,5 +1,4 @@
 //! The `Solver`: particle state + configuration, advanced in time. It never writes files.
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
@@ -14,6 +13,7 @@ use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
 use crate::turbulence::{mixing_length, sps_stress};
+use crate::threads::Threads;
 use crate::{filter, timestep, Real};
 
 /// Accumulated wall time per stage, s.
@@ -107,7 +107,7 @@ pub struct Solver {
     bounds: Bounds,
     /// (max fluid speed, max fluid acceleration) at the last Δt pass.
     motion_bounds: (Real, Real),
-    pool: Arc<rayon::ThreadPool>,
+    pool: Threads,
 }
 
 impl Solver {
@@ -141,17 +141,7 @@ impl Solver {
         } else {
             config.threads
         };
-        let pool = Arc::new(
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map_err(|e| {
-                    CoreError::config(
-                        "run.threads",
-                        format!("cannot start {threads} threads: {e}"),
-                    )
-                })?,
-        );
+        let pool = Threads::new(threads, config.adaptive_threads)?;
         for i in 0..particles.len() {
             particles.p[i] = eos.pressure(particles.rho[i]);
         }
@@ -202,7 +192,7 @@ impl Solver {
             motion_bounds: (0.0, 0.0),
             pool,
         };
-        let pool = solver.pool.clone();
+        let pool = solver.pool.active_pool();
         pool.install(|| {
             solver.rebuild();
             solver.update_column_surface();
@@ -214,8 +204,14 @@ impl Solver {
         Ok(solver)
     }
 
+    /// Threads of the full pool (numerics.threads).
     pub fn threads(&self) -> usize {
-        self.pool.current_num_threads()
+        self.pool.threads()
+    }
+
+    /// Threads of the pool in use now (1 when a busy machine made one thread faster).
+    pub fn active_threads(&self) -> usize {
+        self.pool.active_threads()
     }
 
     pub fn kernel(&self) -> &Kernel {
@@ -434,8 +430,46 @@ impl Solver {
 
     /// One predictor-corrector step.
     pub fn step(&mut self) -> Result<(), CoreError> {
-        let pool = self.pool.clone();
-        pool.install(|| self.step_inner())
+        let target = self.steps + 1;
+        self.drive(|s| s.steps < target, None).map(|_| ())
+    }
+
+    /// `n` steps (in measured segments, see threads.rs).
+    pub fn steps_n(&mut self, n: u64) -> Result<(), CoreError> {
+        let target = self.steps + n;
+        self.drive(|s| s.steps < target, None).map(|_| ())
+    }
+
+    /// Steps while `more(self)` holds, in segments on the pool that threads.rs chooses,
+    /// stopping early once `wall_budget` has passed. Returns false if the budget stopped it.
+    fn drive(&mut self, more: impl Fn(&Solver) -> bool + Sync, wall_budget: Option<Duration>) -> Result<bool, CoreError> {
+        let start = Instant::now();
+        while more(self) {
+            if let Some(b) = wall_budget {
+                if start.elapsed() >= b {
+                    return Ok(false);
+                }
+            }
+            let (index, n) = self.pool.next_segment();
+            let pool = self.pool.pool(index);
+            let t0 = Instant::now();
+            let mut done = 0;
+            let result = pool.install(|| {
+                while done < n && more(self) {
+                    self.step_inner()?;
+                    done += 1;
+                    if let Some(b) = wall_budget {
+                        if start.elapsed() >= b {
+                            break;
+                        }
+                    }
+                }
+                Ok(())
+            });
+            self.pool.record(index, done, t0.elapsed());
+            result?;
+        }
+        Ok(true)
     }
 
     fn step_inner(&mut self) -> Result<(), CoreError> {
@@ -583,19 +617,7 @@ impl Solver {
         t_target: Real,
         wall_budget: Option<Duration>,
     ) -> Result<bool, CoreError> {
-        let start = Instant::now();
-        let pool = self.pool.clone();
-        pool.install(|| {
-            while self.time < t_target {
-                self.step_inner()?;
-                if let Some(budget) = wall_budget {
-                    if start.elapsed() >= budget && self.time < t_target {
-                        return Ok(false);
-                    }
-                }
-            }
-            Ok(true)
-        })
+        self.drive(|s| s.time < t_target, wall_budget)
     }
 
     pub fn diagnostics(&self) -> Diagnostics {
@@ -634,7 +656,7 @@ impl Solver {
 
     /// Shepard-interpolated fields at points (see probe.rs).
     pub fn probe(&self, xs: &[Real], ys: &[Real]) -> crate::probe::ProbeResult {
-        self.pool.install(|| crate::probe::probe(self, xs, ys))
+        self.pool.active_pool().install(|| crate::probe::probe(self, xs, ys))
     }
 
     /// Internals saved by checkpoint.rs.

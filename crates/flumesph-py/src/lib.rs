@@ -69,9 +69,9 @@ impl Solver {
     fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
         let mut done = 0;
         while done < n {
-            let batch = (n - done).min(200);
+            let batch = (n - done).min(256);
             let inner = &mut self.inner;
-            py.detach(|| (0..batch).try_for_each(|_| inner.step())).map_err(|e| to_py(py, e))?;
+            py.detach(|| inner.steps_n(batch)).map_err(|e| to_py(py, e))?;
             done += batch;
             py.check_signals()?;
         }
@@ -96,6 +96,12 @@ impl Solver {
     #[getter]
     fn threads(&self) -> usize {
         self.inner.threads()
+    }
+
+    /// Threads of the pool in use now (1 when measuring found a single thread faster).
+    #[getter]
+    fn active_threads(&self) -> usize {
+        self.inner.active_threads()
     }
 
     #[getter]
