@@ -1,6 +1,8 @@
 """Soak (issue 6, slow tier): a still-water tank for 10⁶ steps. Nothing lost, mass exactly
 constant, the peak speed stays at the level of the pressure noise. Numbers in
 docs/validation.md."""
+import math
+
 import numpy as np
 import pytest
 
@@ -12,7 +14,7 @@ def test_still_water_for_a_million_steps():
     case = Case.preset("still-water").with_overrides({"time.t_end": 1e6})
     sim = Simulation(case)
     p0 = sim.particles()
-    mass0 = p0["mass"].sum()
+    mass0 = np.sort(p0["mass"])
     n0 = sim.n_fluid
     peak = []
     while sim.steps < 1_000_000:
@@ -20,7 +22,9 @@ def test_still_water_for_a_million_steps():
         p = sim.particles()
         fluid = ~p["is_wall"]
         assert sim.n_fluid == n0
-        assert p["mass"].sum() == mass0  # exactly: masses never change
+        # exactly: every particle keeps its mass (compared as a multiset: the cell sort
+        # reorders particles, so a plain sum would differ in the last bit)
+        assert np.array_equal(np.sort(p["mass"]), mass0) and math.fsum(p["mass"]) == math.fsum(mass0)
         assert (p["x"][fluid].min() > 0 and p["x"][fluid].max() < case["domain.length"] and p["y"][fluid].min() > 0)
         peak.append(float(np.hypot(p["u"][fluid], p["v"][fluid]).max()))
     print(f"\nsoak: {sim.steps} steps to t = {sim.time:.1f} s; peak fluid speed per 50 000 steps: max {max(peak):.2e}, last {peak[-1]:.2e} m/s")
