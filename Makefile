@@ -18,10 +18,12 @@ $(STAMP): requirements-dev.txt
 build: setup
 	$(VENV)/bin/maturin develop --release -q
 
-# The main job: laboratory condition 1 at a coarse Δx = 3 mm, started from the 1D column
-# profile, 4 s of flow (about 3 min here), then its report.
+# The main job: laboratory condition 1 at a coarse Δx = 3 mm (with the resolution-independent
+# drag, equal to the paper's at 1.5 mm), started from the 1D column profile, 4 s of flow
+# (about 3.5 min here), then its report.
 run: build
 	$(VENV)/bin/flumesph run condition-1 --out runs/condition-1-quick --force --set numerics.dx=0.003 \
+		--set bed.drag_form=resolution-independent \
 		--set 'initial.velocity="column"' --set time.t_end=4.0 --set output.snapshot_interval=1.0
 	$(VENV)/bin/flumesph report runs/condition-1-quick
 	@echo "report: runs/condition-1-quick/report/index.html"

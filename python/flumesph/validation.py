@@ -149,8 +149,9 @@ def _exact_rows(quick: bool) -> list[dict[str, Any]]:
 
 
 def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progress: bool = True) -> list[dict[str, Any]]:
-    """Runs the exact-solution checks and the 8 conditions (quick: Δx = 3 mm from the
-    column profile, 1 s; full: the presets as they are, 120 s each), writes out/validation.csv
+    """Runs the exact-solution checks and the 8 conditions (quick: Δx = 3 mm with the
+    resolution-independent drag, from the column profile, 1 s: a smoke test of the pipeline,
+    not a steady result; full: the presets as they are, 120 s each), writes out/validation.csv
     and out/validation.md, and returns the rows."""
     from .simulation import Simulation
 
@@ -160,7 +161,8 @@ def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progr
     for n in conditions:
         case = Case.preset(f"condition-{n}")
         if quick:
-            case = case.with_overrides({"numerics.dx": 0.003, "initial.velocity": "column", "time.t_end": 1.0, "statistics.start": 0.5, "output.snapshot_interval": 0.5})
+            # resolution-independent drag: at Δx = 3 mm it equals the paper's drag at 1.5 mm
+            case = case.with_overrides({"numerics.dx": 0.003, "bed.drag_form": "resolution-independent", "initial.velocity": "column", "time.t_end": 1.0, "statistics.start": 0.5, "output.snapshot_interval": 0.5})
         run_dir = out / case.name
         s = Simulation(case, out=run_dir, force=True).run(progress=progress)
         ref_u = case["reference.mean_velocity"]

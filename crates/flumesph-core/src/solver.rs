@@ -488,27 +488,9 @@ impl Solver {
         // (positions, velocities, densities at n): true after the previous corrector only
         // if we evaluate at n here, as SPHysics does.
         self.evaluate();
-        let t = Instant::now();
-        predictor_corrector::advance(
-            &mut self.particles,
-            &self.saved,
-            &self.rates,
-            0.5 * dt,
-            &self.eos,
-            self.periodic,
-        );
-        self.times.integrate += t.elapsed().as_secs_f64();
+        self.advance_from_saved(0.5 * dt); // predictor
         self.evaluate();
-        let t = Instant::now();
-        predictor_corrector::advance(
-            &mut self.particles,
-            &self.saved,
-            &self.rates,
-            dt,
-            &self.eos,
-            self.periodic,
-        );
-        self.times.integrate += t.elapsed().as_secs_f64();
+        self.advance_from_saved(dt); // corrector and extrapolation
         self.steps += 1;
         self.time += dt;
         if self.config.density_filter != FilterKind::None
@@ -534,6 +516,13 @@ impl Solver {
             });
         }
         Ok(())
+    }
+
+    /// φ = φⁿ + θ (dφ/dt) from the saved state and the last rates (and P from the EOS).
+    fn advance_from_saved(&mut self, theta: Real) {
+        let t = Instant::now();
+        predictor_corrector::advance(&mut self.particles, &self.saved, &self.rates, theta, &self.eos, self.periodic);
+        self.times.integrate += t.elapsed().as_secs_f64();
     }
 
     fn update_pressure(&mut self) {
