@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: setup build run test test-rust test-python test-slow bench validate clean
+.PHONY: setup build run test test-rust test-python test-slow browser bench validate clean
 
 setup: $(STAMP)
 
@@ -36,8 +36,11 @@ test-rust:
 test-python: build
 	$(PY) -m pytest -q
 
-# Long validation runs (opt-in).
-test-slow: build
+# Long validation runs (opt-in); the report check needs Debian's chromium.
+browser:
+	command -v chromium >/dev/null || (apt-get update -qq && apt-get install -y -qq chromium)
+
+test-slow: build browser
 	$(PY) -m pytest -q -m slow
 
 validate: build

@@ -73,3 +73,26 @@ def test_report_renders_every_figure(tiny_run):
 def test_report_of_a_non_run_directory_is_a_clear_error(tmp_path):
     r = subprocess.run([sys.executable, "-m", "flumesph", "report", str(tmp_path)], capture_output=True, text=True)
     assert r.returncode == 2 and "not a run directory" in r.stderr
+
+
+@pytest.mark.slow
+def test_report_page_renders_in_headless_chromium(tiny_run, tmp_path):
+    """The page, opened offline in a real browser (Debian's chromium: `make test-slow`
+    installs it), shows its figures: in a 1200 × 4000 screenshot, measured on a condition-1
+    report, 7.5 % of the pixels are dark with the figures and 1.1 % (text, broken-image
+    icons) when the images are missing; 4 % separates the two."""
+    import shutil
+
+    import matplotlib.image as mpimg
+
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        pytest.skip("chromium is not installed (make test-slow installs it)")
+    subprocess.run([sys.executable, "-m", "flumesph", "report", str(tiny_run)], check=True, capture_output=True)
+    shot = tmp_path / "page.png"
+    page = (tiny_run / "report" / "index.html").resolve().as_uri()
+    subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--window-size=1200,4000", f"--screenshot={shot}", page],
+                   check=True, capture_output=True, timeout=120)
+    img = mpimg.imread(shot)[..., :3]
+    ink = np.mean(img.min(axis=2) < 0.9)
+    assert ink > 0.04, ink
