@@ -99,7 +99,7 @@ def read_latest(sim: "Simulation", directory: Path) -> Path:
             _restore(sim, f)
             return f
         except CheckpointError as e:
-            if "different case" in str(e):
+            if "different case" in str(e):  # also another version: the config digest differs
                 raise CheckpointError(f"{f}: {e}") from None
             errors.append(f"{f.name}: {e}")
         except (OSError, ValueError, KeyError, json.JSONDecodeError) as e:

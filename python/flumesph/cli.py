@@ -84,8 +84,9 @@ def _cmd_presets(_: argparse.Namespace) -> int:
     return 0
 
 
-# Fields that may change when a run is resumed: they do not touch the state already computed.
-RESUMABLE_CHANGES = ("time.t_end", "output.snapshot_interval", "output.timeseries_interval", "output.checkpoint_interval")
+# Fields that may change when a run is resumed: they do not touch the state already computed
+# (every thread count gives the same bits, so the thread settings are free too).
+RESUMABLE_CHANGES = ("time.t_end", "output.snapshot_interval", "output.timeseries_interval", "output.checkpoint_interval", "numerics.threads", "numerics.adaptive_threads")
 
 
 def _resume(args: argparse.Namespace):

@@ -154,7 +154,7 @@ impl Solver {
         }
         if r.u64()? != config_digest(self) {
             return Err(CoreError::Checkpoint(
-                "the checkpoint was written by a different case (the solver configuration differs)".into(),
+                "the checkpoint was written for a different case or by another version of flumesph (the solver configuration differs)".into(),
             ));
         }
         let n = self.particles.len();
