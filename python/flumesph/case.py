@@ -136,6 +136,7 @@ class Case:
         self._values = values
         self.notes: list[str] = []
         self.warnings: list[str] = []
+        self._column = None
         self._check_rules()
 
     # construction -------------------------------------------------------------------
@@ -233,6 +234,24 @@ class Case:
             return max(0.0, self["bed.roughness_height"] - self["bed.datum_below_top"])
         return 0.0
 
+    def column(self):
+        """The steady 1D column-model solution of this case (flumesph.column), solved once:
+        a Case does not change. Raises ValueError where the model does not apply."""
+        if self._column is None:
+            from .column import solve_case
+
+            self._column = solve_case(self)
+        return self._column
+
+    def shear_velocity(self, water_depth: float) -> float:
+        """u*, m/s: `reference.shear_velocity` if given, else (g h_w S₀)^½ for the water
+        depth h_w (m) above the datum (0 without a downhill slope)."""
+        ref = self["reference.shear_velocity"]
+        if ref > 0:
+            return ref
+        g, slope = self["domain.gravity"], self["domain.slope"]
+        return math.sqrt(g * water_depth * slope) if slope > 0 and water_depth > 0 else 0.0
+
     def relaxation_time(self) -> float | None:
         """T = U/(2 g S₀), s: e-folding time of the depth-averaged velocity in the bulk
         momentum balance dU/dt = g S₀ − τ_b/(ρH) with τ_b ∝ U² (None without a slope).
@@ -244,10 +263,8 @@ class Case:
         if isinstance(v, float) and v != 0:
             u = abs(v)
         else:
-            from .column import solve_case
-
             try:
-                u = solve_case(self, n=400).depth_averaged_velocity_ms
+                u = self.column().depth_averaged_velocity_ms
             except (ValueError, RuntimeError):
                 return None
         return u / (2 * g * slope)

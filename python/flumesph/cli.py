@@ -90,7 +90,7 @@ RESUMABLE_CHANGES = ("time.t_end", "output.snapshot_interval", "output.timeserie
 
 
 def _resume(args: argparse.Namespace):
-    from .case import Case
+    from .case import Case, _flatten
     from .simulation import Simulation
 
     spec = Path(args.case)
@@ -105,7 +105,7 @@ def _resume(args: argparse.Namespace):
     asked = stored if spec.is_dir() and not args.out else Case.load(args.case)
     if args.sets:
         asked = asked.with_overrides(parse_sets(args.sets))
-    a, b = _flat(stored.to_dict()), _flat(asked.to_dict())
+    a, b = _flatten(stored.to_dict()), _flatten(asked.to_dict())
     changed = sorted(k for k in a if a[k] != b.get(k) and k not in RESUMABLE_CHANGES)
     if changed:
         k = changed[0]
@@ -119,16 +119,6 @@ def _resume(args: argparse.Namespace):
         sim.case = asked
         write_atomic(out / "case.toml", asked.to_toml())
     return sim, out
-
-
-def _flat(d: dict, prefix: str = "") -> dict:
-    out: dict = {}
-    for k, v in d.items():
-        if isinstance(v, dict):
-            out.update(_flat(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -190,7 +180,6 @@ def _cmd_column(args: argparse.Namespace) -> int:
     import numpy as np
 
     from .case import Case
-    from .column import solve_case
 
     case = Case.load(args.case)
     if args.sets:
@@ -198,7 +187,7 @@ def _cmd_column(args: argparse.Namespace) -> int:
     if args.points < 2:
         raise CaseError(f"--points ({args.points}) must be at least 2")
     try:
-        sol = solve_case(case)
+        sol = case.column()
     except ValueError as e:
         raise CaseError(str(e)) from None
     y = np.linspace(0.0, sol.y_m[-1], args.points)

@@ -59,11 +59,8 @@ class Run:
 
 def _u_star(run: Run) -> float:
     c = run.case
-    ref = c["reference.shear_velocity"]
-    if ref > 0:
-        return ref
     h_w = (run.summary.get("water_depth_mm") or 1e3 * (c["domain.depth"] - c.datum)) * 1e-3
-    return math.sqrt(max(c["domain.gravity"] * h_w * c["domain.slope"], 0.0))
+    return c.shear_velocity(h_w)
 
 
 def _surface(run: Run) -> float:

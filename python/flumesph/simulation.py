@@ -92,9 +92,7 @@ def core_initial(case: Case) -> dict[str, Any]:
     if v == "rest":
         return {"kind": "rest"}
     if v == "column":
-        from .column import solve_case
-
-        col = solve_case(case)
+        col = case.column()
         return {"kind": "profile", "y": col.y_m.tolist(), "u": col.u_ms.tolist()}
     if v == "profile":
         return {"kind": "profile", "y": case["initial.profile_y"], "u": case["initial.profile_u"]}
@@ -115,7 +113,6 @@ class Simulation:
         self._snapshots: list[tuple[float, str]] = []
         self.statistics = FlumeStatistics(case) if case["domain.kind"] == "flume" else None
         self.gauges = SurfaceGauges(case) if self.statistics is not None and case["surface.gauges"] else None
-        self._column: Any = None
         # output schedule: next simulated times of each output (saved in checkpoints)
         self._next = {
             "snap": self.time,
@@ -343,16 +340,10 @@ class Simulation:
         prof = self.statistics.profiles()
         if prof is None:
             return None
-        if self._column is None:
-            from .column import solve_case
-
-            try:
-                self._column = solve_case(self.case)
-            except (ValueError, RuntimeError):
-                self._column = False
-        if self._column:
-            prof["column_u_ms"] = np.interp(prof["y_m"], self._column.y_m, self._column.u_ms, right=np.nan)
-        else:
+        try:
+            col = self.case.column()
+            prof["column_u_ms"] = np.interp(prof["y_m"], col.y_m, col.u_ms, right=np.nan)
+        except (ValueError, RuntimeError):
             prof["column_u_ms"] = np.full_like(prof["y_m"], np.nan)
         return prof
 

@@ -8,9 +8,10 @@ Every `statistics.interval` of simulated time:
   own half cell), averaged over the bins (the same estimate the mixing-length closure uses
   for the column depth; the ∇·r gauges of the analysis refine it).
 Inside the statistics window (t ≥ statistics.start), also a grid of probe points
-(`statistics.profile_columns` x positions × heights every Δx/2): running sums of u, u², v,
-v², τ_xy (total) and ν_t at each point, from which time-averaged profiles (then averaged
-over x, the flow being uniform) and turbulence intensities follow.
+(`statistics.profile_columns` x positions × heights every `statistics.dy`): running sums of
+u, u², v, v², uv, τ_xy (total) and ν_t at each point, from which the time-averaged fields
+(stats.nc), their x-averages (the flow is uniform: profiles.csv) and the turbulence
+intensities follow.
 """
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ import numpy as np
 if TYPE_CHECKING:
     from .simulation import Simulation
 
-from .analysis import fit_ks, log_law, msep  # noqa: F401  (re-exported)
+from .analysis import fit_ks, log_law, msep
 
 
 def steady_time(t: np.ndarray, u: np.ndarray, window: float, tolerance: float) -> float | None:
@@ -142,23 +143,18 @@ class FlumeStatistics:
     def profiles(self) -> dict[str, np.ndarray] | None:
         """Time-averaged, x-averaged profiles at heights y_m (m above the flume bed); NaN
         where a height was outside the water in fewer than half of the samples."""
-        if self.samples == 0:
+        f = self.fields()
+        if f is None:
             return None
-        n = self.n
-        with np.errstate(invalid="ignore", divide="ignore"):
-            mean = {k: s / n for k, s in self.sums.items()}
-            u_rms = np.sqrt(np.clip(mean["u2"] - mean["u"] ** 2, 0.0, None))
-            v_rms = np.sqrt(np.clip(mean["v2"] - mean["v"] ** 2, 0.0, None))
-        wet = n >= 0.5 * self.samples
-        xavg = lambda a: np.array([np.mean(r[w]) if w.all() else np.nan for r, w in zip(a, wet)])  # noqa: E731
+        # a row's mean is NaN as soon as one column is dry there
         return {
             "y_m": self.py.copy(),
-            "u_ms": xavg(mean["u"]),
-            "v_ms": xavg(mean["v"]),
-            "u_rms_ms": xavg(u_rms),
-            "v_rms_ms": xavg(v_rms),
-            "tau_pa": xavg(mean["tau"]),
-            "nu_t_m2s": xavg(mean["nu_t"]),
+            "u_ms": f["u"].mean(axis=1),
+            "v_ms": f["v"].mean(axis=1),
+            "u_rms_ms": np.sqrt(f["u_var"]).mean(axis=1),
+            "v_rms_ms": np.sqrt(f["v_var"]).mean(axis=1),
+            "tau_pa": f["tau"].mean(axis=1),
+            "nu_t_m2s": f["nu_t"].mean(axis=1),
         }
 
     def summary(self) -> dict[str, Any]:
@@ -186,9 +182,7 @@ class FlumeStatistics:
         # log law above the roughness tops, below the surface region, y from the datum
         surface = float(np.mean(surf[w]))
         sel = np.isfinite(u) & (y > hd + self.dx) & (y < surface - 2 * self.dx) & (u > 0)
-        h_w = surface - self.datum
-        g, slope = case["domain.gravity"], case["domain.slope"]
-        u_star = case["reference.shear_velocity"] or (math.sqrt(g * h_w * slope) if slope > 0 and h_w > 0 else 0.0)
+        u_star = case.shear_velocity(surface - self.datum)
         if sel.sum() >= 3 and u_star > 0:
             yd = y[sel] - self.datum
             out["fitted_ks_mm"] = 1e3 * fit_ks(yd, u[sel], u_star)

@@ -10,8 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from . import analysis as an
 from .case import Case
-from .column import solve_case
 
 VELOCITY_TARGET_PCT = 5.0
 DEPTH_TARGET_PCT = 5.0
@@ -23,12 +23,11 @@ def linear_law_error(case: Case, prof: dict[str, np.ndarray], surface: float) ->
     hd = case["bed.roughness_height"] if case["bed.drag"] else 0.0
     dx = case["numerics.dx"]
     y, tau = prof["y_m"], prof["tau_pa"]
-    rho, gx = case["fluid.density"], case.gravity_vector()[0]
-    tau_b = rho * gx * (surface - hd)
+    tau_b = an.bed_shear_stress(case["fluid.density"], case["domain.gravity"], math.sin(math.atan(case["domain.slope"])), surface, hd)
     sel = np.isfinite(tau) & (y > hd) & (y < surface - 2 * dx)
     if sel.sum() < 3 or tau_b <= 0:
         return None
-    lin = tau_b * (surface - y[sel]) / (surface - hd)
+    lin = an.linear_shear_stress(y[sel], tau_b, surface, hd)
     return float(100 * np.sqrt(np.mean(((tau[sel] - lin) / tau_b) ** 2)))
 
 
@@ -47,7 +46,7 @@ def condition_row(run: str | Path) -> dict[str, Any]:
     run = Path(run)
     case = Case.from_toml(run / "case.toml")
     s = json.loads((run / "summary.json").read_text())
-    col = solve_case(case)
+    col = case.column()
     ref_u = case["reference.mean_velocity"] or math.nan
     prof = read_profiles(run)
     surface = (s["water_depth_mm"] or math.nan) * 1e-3 + case.datum
@@ -113,7 +112,6 @@ def markdown(rows: list[dict[str, Any]]) -> str:
 
 # the validation set (`flumesph validate`) ------------------------------------------------------
 def _exact_rows(quick: bool) -> list[dict[str, Any]]:
-    from . import analysis as an
     from .simulation import Simulation
 
     rows = []
@@ -169,7 +167,7 @@ def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progr
         u = s["depth_averaged_velocity_ms"]
         rows.append({"check": f"{case.name}: depth-averaged velocity", "measured": ref_u, "simulated": u, "unit": "m/s", "target": "within 5 %",
                      "pass": u is not None and abs(u / ref_u - 1) < VELOCITY_TARGET_PCT / 100, "error_pct": None if u is None else 100 * (u / ref_u - 1)})
-        col = solve_case(case).depth_averaged_velocity_ms
+        col = case.column().depth_averaged_velocity_ms
         rows.append({"check": f"{case.name}: column-model velocity", "measured": ref_u, "simulated": col, "unit": "m/s", "target": "within 5 %",
                      "pass": abs(col / ref_u - 1) < VELOCITY_TARGET_PCT / 100, "error_pct": 100 * (col / ref_u - 1)})
         ref_h = case["reference.depth"]

@@ -41,7 +41,8 @@ def test_column_start_needs_a_flume_with_forcing():
 
 def test_auto_statistics_start_after_a_column_start_is_three_relaxation_times():
     c = Case.preset("condition-1").with_overrides({"initial.velocity": "column"})
-    u = solve_case(c, n=400).depth_averaged_velocity_ms
+    u = c.column().depth_averaged_velocity_ms
+    assert u == solve_case(c).depth_averaged_velocity_ms  # the cached solution is the column model's
     T = u / (2 * 9.81 * 0.004)
     assert c.statistics_start == pytest.approx(3 * T, rel=1e-6)
     short = c.with_overrides({"time.t_end": 2.0})

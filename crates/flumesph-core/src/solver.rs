@@ -320,7 +320,9 @@ impl Solver {
             self.bin_width,
             self.periodic.length.is_some(),
         );
-        let x0 = if periodic {
+        // Origin of the column-depth bins: only the mixing length with column depths in a
+        // closed (non-periodic) domain needs it, so only that case pays for the pass.
+        let x0 = if periodic || model != TurbulenceKind::MixingLength || ml.depth_source != DepthSource::Column {
             0.0
         } else {
             self.particles
