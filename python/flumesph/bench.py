@@ -14,7 +14,7 @@ import time
 from typing import Any
 
 from .case import Case
-from .simulation import PRECISION, Simulation
+from .simulation import Simulation
 
 
 def cpu_model() -> str:
@@ -33,7 +33,7 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "case": case.name,
         "steps": steps,
         "repeats": repeats,
-        "precision": PRECISION,
+        "precision": case["numerics.precision"],
         "cpu": cpu_model(),
         "cpu_count": os.cpu_count(),
         "particle_steps_per_s": {},

@@ -21,7 +21,6 @@ from .statistics import FlumeStatistics
 from .surface import SurfaceGauges
 from .output import TimeSeries, profiles_csv, write_netcdf_atomic, pvd_text, vtp_bytes, write_atomic, write_json
 
-PRECISION = "f64"
 
 
 def core_config(case: Case) -> dict[str, Any]:
@@ -75,6 +74,7 @@ def core_config(case: Case) -> dict[str, Any]:
         "neighbour_skin": case["numerics.neighbour_skin"],
         "threads": case["numerics.threads"],
         "adaptive_threads": case["numerics.adaptive_threads"],
+        "precision": case["numerics.precision"],
     }
 
 
@@ -390,7 +390,7 @@ class Simulation:
             "particle_steps_per_s": n * self.steps / self.wall_time_s if self.wall_time_s > 0 else None,
             "threads": self._solver.threads,
             "active_threads": self._solver.active_threads,
-            "precision": PRECISION,
+            "precision": self.case["numerics.precision"],
             "statistics_start_s": None,
             "depth_averaged_velocity_ms": None,
             "water_depth_mm": None,

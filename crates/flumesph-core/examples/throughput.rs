@@ -1,4 +1,4 @@
-//! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS`.
+//! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS [f64|mixed]`.
 use flumesph_core::config::{FilterKind, TurbulenceKind};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{Solver, SolverConfig};
@@ -9,6 +9,9 @@ fn main() {
     let steps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(500);
     let mut c = SolverConfig::with_dx(0.0015);
     c.threads = threads;
+    if args.get(3).map(String::as_str) == Some("mixed") {
+        c.precision = flumesph_core::config::Precision::Mixed;
+    }
     c.turbulence = TurbulenceKind::Smagorinsky;
     c.density_filter = FilterKind::Mls;
     c.filter_interval = 30;

@@ -62,6 +62,17 @@ pub enum IntegratorKind {
     PredictorCorrector,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Precision {
+    /// Everything in f64 (the paper's and SPHysics' double precision).
+    #[default]
+    F64,
+    /// The pair loop in f32 (separations differenced in f64 first); state, integration,
+    /// filters and the sums' results in f64.
+    Mixed,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DepthSource {
@@ -175,6 +186,9 @@ pub struct SolverConfig {
     /// (see threads.rs); the results are the same bits either way.
     #[serde(default = "default_true")]
     pub adaptive_threads: bool,
+    /// Arithmetic of the pair loop.
+    #[serde(default)]
+    pub precision: Precision,
 }
 
 impl SolverConfig {
@@ -218,6 +232,7 @@ impl SolverConfig {
             neighbour_skin: 0.05,
             threads: 0,
             adaptive_threads: true,
+            precision: Precision::F64,
         }
     }
 

@@ -16,6 +16,7 @@ pub mod forces;
 pub mod geometry;
 pub mod integrator;
 pub mod kernel;
+pub mod lane;
 pub mod neighbours;
 pub mod probe;
 pub mod solver;

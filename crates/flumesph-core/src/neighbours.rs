@@ -225,6 +225,15 @@ pub struct NeighbourList {
 }
 
 impl NeighbourList {
+    /// Particles the list was built for.
+    pub fn len(&self) -> usize {
+        self.x_built.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x_built.is_empty()
+    }
+
     /// Sorts the particles by cell (reordering every field) and rebuilds the lists.
     pub fn rebuild(
         &mut self,

@@ -3,7 +3,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::config::{DepthSource, FilterKind, SolverConfig, TurbulenceKind};
+use crate::config::{DepthSource, FilterKind, Precision, SolverConfig, TurbulenceKind};
 use crate::eos::Eos;
 use crate::error::CoreError;
 use crate::forces::{self, NeighbourData, PairParams, Rates};
@@ -99,6 +99,8 @@ pub struct Solver {
     periodic: Periodic,
     list: NeighbourList,
     data: Vec<NeighbourData>,
+    /// The pair loop's data in mixed precision.
+    data32: forces::mixed::MixedData,
     rates: Vec<Rates>,
     saved: Saved,
     filtered: Vec<Real>,
@@ -183,6 +185,7 @@ impl Solver {
             periodic,
             list: NeighbourList::default(),
             data: Vec::new(),
+            data32: Default::default(),
             rates: Vec::new(),
             saved: Saved::default(),
             filtered: Vec::new(),
@@ -305,10 +308,19 @@ impl Solver {
     /// next evaluation will use (from this evaluation's velocity gradient).
     fn evaluate(&mut self) {
         let t = Instant::now();
-        forces::pack(&self.particles, &self.eos, &mut self.data);
+        let mixed = self.config.precision == Precision::Mixed;
+        if mixed {
+            forces::mixed::pack(&self.particles, &self.eos, &mut self.data32);
+        } else {
+            forces::pack(&self.particles, &self.eos, &mut self.data);
+        }
         let model = self.config.turbulence;
         if model == TurbulenceKind::None {
-            forces::evaluate(&self.params, &self.list, &self.data, &mut self.rates);
+            if mixed {
+                forces::evaluate(&self.params, &self.list, &self.data32, &mut self.rates);
+            } else {
+                forces::evaluate(&self.params, &self.list, &self.data[..], &mut self.rates);
+            }
             self.times.forces += t.elapsed().as_secs_f64();
             return;
         }
@@ -374,7 +386,11 @@ impl Solver {
             tau_yy,
             nu_t,
         };
-        forces::evaluate_then(&self.params, &self.list, &self.data, &mut self.rates, fields, sps);
+        if mixed {
+            forces::evaluate_then(&self.params, &self.list, &self.data32, &mut self.rates, fields, sps);
+        } else {
+            forces::evaluate_then(&self.params, &self.list, &self.data[..], &mut self.rates, fields, sps);
+        }
         self.times.forces += t.elapsed().as_secs_f64();
     }
 

@@ -228,7 +228,7 @@ fn neighbour_list_matches_all_pairs_reference() {
     let mut data2 = Vec::new();
     forces::pack(&p, s.eos(), &mut data2);
     let mut rates = Vec::new();
-    forces::evaluate(&params, &list, &data2, &mut rates);
+    forces::evaluate(&params, &list, &data2[..], &mut rates);
     let pos: std::collections::BTreeMap<u32, usize> = s
         .particles
         .id
@@ -296,4 +296,74 @@ fn a_restored_checkpoint_continues_with_the_same_bits() {
     let mut f = Solver::from_geometry(foreign, &spec, 2, &init).unwrap();
     assert!(f.load_state(&bytes).is_err());
     assert_eq!(b.save_state(), before);
+}
+
+/// rms over particles of one rate field.
+fn rms(v: impl Iterator<Item = Real>) -> Real {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+    (s / n.max(1) as Real).sqrt()
+}
+
+#[test]
+fn mixed_precision_matches_the_f64_reference() {
+    // The f32 pair loop against the f64 one on the same state and list, for both
+    // kernels, a closed patch far from the origin (x ≈ 0.15 m, where f32(x) alone would
+    // lose 1e-5 of Δx) and a 0.2 m periodic strip whose pairs wrap. Inputs rounded to
+    // f32 (2⁻²⁴ ≈ 6e-8 relative) in sums of ~30 terms: errors of a few 1e-7 of the
+    // field's rms per particle, observed up to 1.2e-6 (printed with --nocapture);
+    // asserted at 1e-5. A hi-only f32 position would give ~1e-5 on its own.
+    let dx = 5.0e-3;
+    for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+        for periodic in [false, true] {
+            let mut c = config_all_terms(dx, kind);
+            c.gravity = [0.03, -9.81];
+            let (nx, ny) = if periodic { (40, 6) } else { (12, 10) };
+            let mut p = random_patch(nx, ny, dx, 11);
+            if periodic {
+                c.periodic_length = Some(nx as Real * dx);
+            } else {
+                for x in p.x.iter_mut() {
+                    *x += 0.15;
+                }
+            }
+            let mut s = Solver::new(c.clone(), p).unwrap();
+            for _ in 0..5 {
+                s.step().unwrap();
+            }
+            let params = PairParams::new(&s.config, *s.kernel());
+            let mut p = s.particles.clone();
+            let mut list = flumesph_core::neighbours::NeighbourList::default();
+            list.rebuild(&mut p, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: c.periodic_length });
+            let mut d64 = Vec::new();
+            forces::pack(&p, s.eos(), &mut d64);
+            let mut d32 = forces::mixed::MixedData::default();
+            forces::mixed::pack(&p, s.eos(), &mut d32);
+            let (mut r64, mut r32) = (Vec::new(), Vec::new());
+            forces::evaluate(&params, &list, &d64[..], &mut r64);
+            forces::evaluate(&params, &list, &d32, &mut r32);
+            let fields: [(&str, fn(&forces::Rates) -> Real); 8] = [
+                ("ax", |r| r.ax),
+                ("ay", |r| r.ay),
+                ("drho", |r| r.drho),
+                ("du/dx", |r| r.grad[0]),
+                ("du/dy", |r| r.grad[1]),
+                ("dv/dy", |r| r.grad[3]),
+                ("div_r", |r| r.div_r),
+                ("mu_max", |r| r.mu_max),
+            ];
+            for (name, get) in fields {
+                let scale = rms(r64.iter().map(get));
+                assert!(scale > 0.0, "{name}: zero field");
+                let worst = r64.iter().zip(&r32).map(|(a, b)| (get(a) - get(b)).abs()).fold(0.0, Real::max) / scale;
+                eprintln!("{kind:?} periodic={periodic} {name}: max error {worst:.2e} of rms");
+                assert!(worst < 1e-5, "{kind:?} periodic={periodic} {name}: max error {worst:.2e} of rms");
+            }
+            // dr/dt stays the f64 velocity exactly (no XSPH here).
+            for (k, r) in r32.iter().enumerate() {
+                if p.kind[k] == ParticleKind::Fluid {
+                    assert_eq!(r.vx, p.u[k]);
+                }
+            }
+        }
+    }
 }

@@ -6,6 +6,7 @@ pub mod cubic_spline;
 pub mod wendland_c2;
 
 use crate::config::KernelKind;
+use crate::lane::Lane;
 use crate::Real;
 
 /// A kernel specialised to one smoothing length.
@@ -79,7 +80,7 @@ impl Kernel {
 /// compiled once per kernel with no branch on the kind. `w_f(q, inv_q)` returns
 /// W/α_D and (h²/α_D)F; branch-free inside the support (both pieces computed, one kept).
 pub trait Shape: Copy + Send + Sync {
-    fn w_f(q: Real, inv_q: Real) -> (Real, Real);
+    fn w_f<F: Lane>(q: F, inv_q: F) -> (F, F);
     /// Whether `w_f` needs 1/q (saves a division when it does not).
     const NEEDS_INV_Q: bool;
 }
@@ -92,14 +93,15 @@ pub struct WendlandC2Shape;
 impl Shape for CubicSplineShape {
     const NEEDS_INV_Q: bool = true;
     #[inline(always)]
-    fn w_f(q: Real, inv_q: Real) -> (Real, Real) {
-        let t = (2.0 - q).max(0.0);
-        let inner = q < 1.0;
+    fn w_f<F: Lane>(q: F, inv_q: F) -> (F, F) {
+        let c = F::of;
+        let t = (c(2.0) - q).max(F::ZERO);
+        let inner = q < c(1.0);
         let q2 = q * q;
-        let w_in = q2.mul_add(Real::mul_add(0.75, q, -1.5), 1.0);
-        let f_in = Real::mul_add(2.25, q, -3.0);
-        let w_out = 0.25 * t * t * t;
-        let f_out = -0.75 * t * t * inv_q;
+        let w_in = q2.mul_add(c(0.75).mul_add(q, c(-1.5)), c(1.0));
+        let f_in = c(2.25).mul_add(q, c(-3.0));
+        let w_out = c(0.25) * t * t * t;
+        let f_out = c(-0.75) * t * t * inv_q;
         (if inner { w_in } else { w_out }, if inner { f_in } else { f_out })
     }
 }
@@ -107,10 +109,11 @@ impl Shape for CubicSplineShape {
 impl Shape for WendlandC2Shape {
     const NEEDS_INV_Q: bool = false;
     #[inline(always)]
-    fn w_f(q: Real, _inv_q: Real) -> (Real, Real) {
-        let t = (1.0 - 0.5 * q).max(0.0);
+    fn w_f<F: Lane>(q: F, _inv_q: F) -> (F, F) {
+        let c = F::of;
+        let t = (c(1.0) - c(0.5) * q).max(F::ZERO);
         let t3 = t * t * t;
-        (t3 * t * Real::mul_add(2.0, q, 1.0), -5.0 * t3)
+        (t3 * t * c(2.0).mul_add(q, c(1.0)), c(-5.0) * t3)
     }
 }
 

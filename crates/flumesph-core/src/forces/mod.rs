@@ -13,11 +13,14 @@
 //! Gather form: each particle sums over its own list, so every pair is evaluated from
 //! both sides. The pair terms are antisymmetric by construction (same expression with
 //! a ↔ b and r_ab → −r_ab), which is what conserves momentum.
+pub mod mixed;
+
 use rayon::prelude::*;
 
 use crate::config::{KernelKind, SolverConfig, TurbulenceKind, ViscosityKind};
 use crate::eos::Eos;
 use crate::kernel::{CubicSplineShape, Kernel, Shape, WendlandC2Shape};
+use crate::lane::Lane;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
 use crate::{bed, tensile, viscosity, xsph, Real};
@@ -166,74 +169,80 @@ impl PairParams {
 }
 
 /// A fluid particle's pair loop, compiled once per kernel and set of active terms.
-type FluidFn = fn(&PairParams, &NeighbourData, &[u32], &[NeighbourData]) -> Rates;
 
-/// Picks the monomorphised pair loop for the configured terms.
-fn fluid_fn(p: &PairParams) -> FluidFn {
-    macro_rules! pick {
-        ($k:ty) => {
-            match (p.tensile, p.artificial_alpha > 0.0, p.laminar, p.sps) {
-                (false, false, false, false) => fluid_particle::<$k, false, false, false, false>,
-                (false, false, false, true) => fluid_particle::<$k, false, false, false, true>,
-                (false, false, true, false) => fluid_particle::<$k, false, false, true, false>,
-                (false, false, true, true) => fluid_particle::<$k, false, false, true, true>,
-                (false, true, false, false) => fluid_particle::<$k, false, true, false, false>,
-                (false, true, false, true) => fluid_particle::<$k, false, true, false, true>,
-                (false, true, true, false) => fluid_particle::<$k, false, true, true, false>,
-                (false, true, true, true) => fluid_particle::<$k, false, true, true, true>,
-                (true, false, false, false) => fluid_particle::<$k, true, false, false, false>,
-                (true, false, false, true) => fluid_particle::<$k, true, false, false, true>,
-                (true, false, true, false) => fluid_particle::<$k, true, false, true, false>,
-                (true, false, true, true) => fluid_particle::<$k, true, false, true, true>,
-                (true, true, false, false) => fluid_particle::<$k, true, true, false, false>,
-                (true, true, false, true) => fluid_particle::<$k, true, true, false, true>,
-                (true, true, true, false) => fluid_particle::<$k, true, true, true, false>,
-                (true, true, true, true) => fluid_particle::<$k, true, true, true, true>,
-            }
-        };
+/// Packed data the pair loop can read: the f64 `[NeighbourData]` or the
+/// mixed-precision `mixed::MixedData`. `fluid_fn` picks the monomorphised loop for the
+/// active terms.
+pub trait PairData: Sync {
+    fn is_fluid(&self, a: usize) -> bool;
+    fn fluid_fn(p: &PairParams) -> FluidFn<Self>;
+    /// A wall particle's rates (continuity only).
+    fn wall(&self, p: &PairParams, a: usize, nbrs: &[u32]) -> Rates;
+}
+
+/// A fluid particle's pair loop (particle a, its neighbour list), compiled once per
+/// kernel and set of active terms.
+pub type FluidFn<D> = fn(&PairParams, &D, usize, &[u32]) -> Rates;
+
+/// Expands to the monomorphised `$f::<$k, TENSILE, ARTIFICIAL, LAMINAR, SPS>` for the
+/// configured terms and kernel of `$p`.
+macro_rules! pick_terms {
+    ($f:ident, $p:expr) => {{
+        macro_rules! by_terms {
+            ($k:ty) => {
+                match ($p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps) {
+                    (false, false, false, false) => $f::<$k, false, false, false, false>,
+                    (false, false, false, true) => $f::<$k, false, false, false, true>,
+                    (false, false, true, false) => $f::<$k, false, false, true, false>,
+                    (false, false, true, true) => $f::<$k, false, false, true, true>,
+                    (false, true, false, false) => $f::<$k, false, true, false, false>,
+                    (false, true, false, true) => $f::<$k, false, true, false, true>,
+                    (false, true, true, false) => $f::<$k, false, true, true, false>,
+                    (false, true, true, true) => $f::<$k, false, true, true, true>,
+                    (true, false, false, false) => $f::<$k, true, false, false, false>,
+                    (true, false, false, true) => $f::<$k, true, false, false, true>,
+                    (true, false, true, false) => $f::<$k, true, false, true, false>,
+                    (true, false, true, true) => $f::<$k, true, false, true, true>,
+                    (true, true, false, false) => $f::<$k, true, true, false, false>,
+                    (true, true, false, true) => $f::<$k, true, true, false, true>,
+                    (true, true, true, false) => $f::<$k, true, true, true, false>,
+                    (true, true, true, true) => $f::<$k, true, true, true, true>,
+                }
+            };
+        }
+        match $p.kernel.kind {
+            KernelKind::CubicSpline => by_terms!(CubicSplineShape),
+            KernelKind::WendlandC2 => by_terms!(WendlandC2Shape),
+        }
+    }};
+}
+pub(crate) use pick_terms;
+
+impl PairData for [NeighbourData] {
+    #[inline(always)]
+    fn is_fluid(&self, a: usize) -> bool {
+        self[a].is_fluid > 0.0
     }
-    match p.kernel.kind {
-        KernelKind::CubicSpline => pick!(CubicSplineShape),
-        KernelKind::WendlandC2 => pick!(WendlandC2Shape),
+    fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
+        pick_terms!(fluid_particle, p)
+    }
+    #[inline(always)]
+    fn wall(&self, p: &PairParams, a: usize, nbrs: &[u32]) -> Rates {
+        wall_particle(p, &self[a], nbrs, self)
     }
 }
 
 /// The scalar pair loop (reference for tests and for the blocked loop).
-fn scalar_fn(p: &PairParams) -> FluidFn {
-    macro_rules! pick {
-        ($k:ty) => {
-            match (p.tensile, p.artificial_alpha > 0.0, p.laminar, p.sps) {
-                (false, false, false, false) => fluid_particle_scalar::<$k, false, false, false, false>,
-                (false, false, false, true) => fluid_particle_scalar::<$k, false, false, false, true>,
-                (false, false, true, false) => fluid_particle_scalar::<$k, false, false, true, false>,
-                (false, false, true, true) => fluid_particle_scalar::<$k, false, false, true, true>,
-                (false, true, false, false) => fluid_particle_scalar::<$k, false, true, false, false>,
-                (false, true, false, true) => fluid_particle_scalar::<$k, false, true, false, true>,
-                (false, true, true, false) => fluid_particle_scalar::<$k, false, true, true, false>,
-                (false, true, true, true) => fluid_particle_scalar::<$k, false, true, true, true>,
-                (true, false, false, false) => fluid_particle_scalar::<$k, true, false, false, false>,
-                (true, false, false, true) => fluid_particle_scalar::<$k, true, false, false, true>,
-                (true, false, true, false) => fluid_particle_scalar::<$k, true, false, true, false>,
-                (true, false, true, true) => fluid_particle_scalar::<$k, true, false, true, true>,
-                (true, true, false, false) => fluid_particle_scalar::<$k, true, true, false, false>,
-                (true, true, false, true) => fluid_particle_scalar::<$k, true, true, false, true>,
-                (true, true, true, false) => fluid_particle_scalar::<$k, true, true, true, false>,
-                (true, true, true, true) => fluid_particle_scalar::<$k, true, true, true, true>,
-            }
-        };
-    }
-    match p.kernel.kind {
-        KernelKind::CubicSpline => pick!(CubicSplineShape),
-        KernelKind::WendlandC2 => pick!(WendlandC2Shape),
-    }
+fn scalar_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
+    pick_terms!(fluid_particle_scalar, p)
 }
 
 /// Evaluates the rates of every particle.
-pub fn evaluate(params: &PairParams, list: &NeighbourList, data: &[NeighbourData], rates: &mut Vec<Rates>) {
-    let n = data.len();
+pub fn evaluate<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList, data: &D, rates: &mut Vec<Rates>) {
+    let n = list.len();
     rates.resize(n, Rates::default());
     let chunk = crate::neighbours::CHUNK;
-    let fluid = fluid_fn(params);
+    let fluid = D::fluid_fn(params);
     rates.par_chunks_mut(chunk).zip(list.chunks.par_iter()).for_each(|(out, nchunk)| {
         for (local, r) in out.iter_mut().enumerate() {
             let a = nchunk.start + local;
@@ -254,20 +263,20 @@ pub struct PostFields<'a> {
 /// cache; a `Some([τxx, τxy, τyy, ν_t])` is stored in `fields`. Used for the SPS stress of
 /// the next evaluation, which saves a pass over all particles per evaluation. Safe because
 /// the pair loop reads only the packed `data`, never `fields`.
-pub fn evaluate_then<F>(
+pub fn evaluate_then<D: PairData + ?Sized, F>(
     params: &PairParams,
     list: &NeighbourList,
-    data: &[NeighbourData],
+    data: &D,
     rates: &mut Vec<Rates>,
     fields: PostFields<'_>,
     post: F,
 ) where
     F: Fn(usize, &Rates) -> Option<[Real; 4]> + Sync,
 {
-    let n = data.len();
+    let n = list.len();
     rates.resize(n, Rates::default());
     let chunk = crate::neighbours::CHUNK;
-    let fluid = fluid_fn(params);
+    let fluid = D::fluid_fn(params);
     let PostFields { tau_xx, tau_xy, tau_yy, nu_t } = fields;
     rates
         .par_chunks_mut(chunk)
@@ -291,15 +300,14 @@ pub fn evaluate_then<F>(
 }
 
 #[inline(always)]
-fn particle_rates(params: &PairParams, fluid: FluidFn, a: usize, nbrs: &[u32], data: &[NeighbourData]) -> Rates {
-    if data[a].is_fluid > 0.0 {
-        fluid(params, &data[a], nbrs, data)
+fn particle_rates<D: PairData + ?Sized>(params: &PairParams, fluid: FluidFn<D>, a: usize, nbrs: &[u32], data: &D) -> Rates {
+    if data.is_fluid(a) {
+        fluid(params, data, a, nbrs)
     } else {
-        wall_particle(params, &data[a], nbrs, data)
+        data.wall(params, a, nbrs)
     }
 }
 
-/// Wall particles need continuity only (they do not move); their lists hold fluid only.
 #[inline(always)]
 fn wall_particle(p: &PairParams, a: &NeighbourData, nbrs: &[u32], data: &[NeighbourData]) -> Rates {
     let mut drho = 0.0;
@@ -321,10 +329,11 @@ fn wall_particle(p: &PairParams, a: &NeighbourData, nbrs: &[u32], data: &[Neighb
 #[inline(always)]
 fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
     p: &PairParams,
-    a: &NeighbourData,
-    nbrs: &[u32],
     data: &[NeighbourData],
+    a: usize,
+    nbrs: &[u32],
 ) -> Rates {
+    let a = &data[a];
     let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
     let (mut ax, mut ay, mut drho) = (0.0, 0.0, 0.0);
     let (mut xs_u, mut xs_v) = (0.0, 0.0);
@@ -408,13 +417,256 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
 }
 
 
-/// Lanes of the blocked pair loop: neighbours are gathered in blocks of `LANES` into
+
+/// One neighbour block of the pair loop in struct-of-arrays form: `L` lanes of the
+/// separations r_a − r_b (already minimum-image, in the loop's type F) and of the
+/// neighbour fields. Every lane runs the same branch-free arithmetic, so the compiler
+/// emits vector instructions (L = 4 for f64 and 8 for f32: one 256-bit register per
+/// field).
+#[derive(Clone, Copy)]
+pub(crate) struct Block<F: Lane, const L: usize> {
+    pub dx: [F; L],
+    pub dy: [F; L],
+    pub u: [F; L],
+    pub v: [F; L],
+    pub rho: [F; L],
+    pub mass: [F; L],
+    pub p_rho2: [F; L],
+    pub vol: [F; L],
+    pub c: [F; L],
+    pub txx: [F; L],
+    pub txy: [F; L],
+    pub tyy: [F; L],
+    pub fluid: [F; L],
+}
+
+/// The particle a of a pair loop, and the loop's constants, in type F.
+#[derive(Clone, Copy)]
+pub(crate) struct Centre<F: Lane> {
+    pub u: F,
+    pub v: F,
+    pub rho: F,
+    pub p_rho2: F,
+    pub tensile: F,
+    pub c: F,
+    pub txx: F,
+    pub txy: F,
+    pub tyy: F,
+    alpha_w: F,
+    alpha_f: F,
+    inv_h: F,
+    support2: F,
+    eta2: F,
+    h: F,
+    inv_w_dx: F,
+    alpha_av: F,
+    eps: F,
+    lam: F,
+    xsph: bool,
+}
+
+impl<F: Lane> Centre<F> {
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn new(p: &PairParams, u: F, v: F, rho: F, p_rho2: F, tensile: F, c: F, tau: [F; 3]) -> Self {
+        let k = F::of;
+        let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
+        Centre {
+            u,
+            v,
+            rho,
+            p_rho2,
+            tensile,
+            c,
+            txx: tau[0],
+            txy: tau[1],
+            tyy: tau[2],
+            alpha_w: k(alpha_w),
+            alpha_f: k(alpha_f),
+            inv_h: k(inv_h),
+            support2: k(p.support2),
+            eta2: k(p.eta2),
+            h: k(p.h),
+            inv_w_dx: k(p.inv_w_dx),
+            alpha_av: k(p.artificial_alpha),
+            eps: k(p.xsph_epsilon),
+            lam: k(4.0 * p.nu0),
+            xsph: p.xsph_epsilon > 0.0,
+        }
+    }
+}
+
+/// Per-lane partial sums of the pair loop.
+#[derive(Clone, Copy)]
+pub(crate) struct Acc<F: Lane, const L: usize> {
+    ax: [F; L],
+    ay: [F; L],
+    drho: [F; L],
+    g: [[F; L]; 4],
+    div_r: [F; L],
+    mu_max: [F; L],
+    xs_u: [F; L],
+    xs_v: [F; L],
+}
+
+impl<F: Lane, const L: usize> Acc<F, L> {
+    pub fn new() -> Self {
+        let z = [F::ZERO; L];
+        Acc { ax: z, ay: z, drho: z, g: [z; 4], div_r: z, mu_max: z, xs_u: z, xs_v: z }
+    }
+
+    /// The lanes summed (in f64) into the rates of particle a at (y_a, u_a, v_a).
+    #[inline(always)]
+    pub fn finish(&self, p: &PairParams, ya: Real, ua: Real, va: Real) -> Rates {
+        let sum = |v: &[F; L]| v.iter().map(|x| x.to_f64()).sum::<Real>();
+        let mut out = Rates {
+            ax: sum(&self.ax) + p.gravity[0] + p.body_force[0],
+            ay: sum(&self.ay) + p.gravity[1] + p.body_force[1],
+            drho: sum(&self.drho),
+            vx: ua + sum(&self.xs_u),
+            vy: va + sum(&self.xs_v),
+            grad: [sum(&self.g[0]), sum(&self.g[1]), sum(&self.g[2]), sum(&self.g[3])],
+            div_r: sum(&self.div_r),
+            mu_max: self.mu_max.iter().fold(0.0, |m: Real, x| m.max(x.to_f64())),
+        };
+        if let Some(d) = p.drag {
+            out.ax += bed::drag::acceleration(ya, ua, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
+        }
+        out
+    }
+}
+
+/// The kernel and reciprocals of pair (a, lane k of a block): r², W, F, 1/(r²+η²) and
+/// 1/(ρ_a+ρ_b).
+#[inline(always)]
+fn lane_geometry<F: Lane, K: Shape>(a: &Centre<F>, dx: F, dy: F, rho_b: F) -> [F; 5] {
+    let c = F::of;
+    let r2 = dx.mul_add(dx, dy * dy);
+    let r = r2.sqrt();
+    let q = r * a.inv_h;
+    // One division gives all three reciprocals the pair needs:
+    // 1/q, 1/(r²+η²) and 1/(ρ_a+ρ_b) (the divider is the loop's bottleneck).
+    let qs = if K::NEEDS_INV_Q { q.max(c(1.0e-6)) } else { c(1.0) };
+    let r2eta = r2 + a.eta2;
+    let rho_sum = a.rho + rho_b;
+    let inv_all = c(1.0) / (qs * r2eta * rho_sum);
+    let inv_q = r2eta * rho_sum * inv_all;
+    let (ws, fs) = K::w_f(q, inv_q);
+    // Both shapes are exactly zero at and beyond q = 2.
+    [r2, a.alpha_w * ws, a.alpha_f * fs, qs * rho_sum * inv_all, qs * r2eta * inv_all]
+}
+
+/// The pair terms of lane k added to the lane sums: the same sums as
+/// `fluid_particle_scalar` (the summation order differs, so results agree with it to
+/// rounding, and are still independent of the thread count).
+#[inline(always)]
+fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+    a: &Centre<F>,
+    blk: &Block<F, L>,
+    k: usize,
+    [r2, w, f, inv_r2eta, inv_rho_sum]: [F; 5],
+    acc: &mut Acc<F, L>,
+) {
+    let (dx, dy) = (blk.dx[k], blk.dy[k]);
+    let inside = r2 < a.support2;
+    let mass = blk.mass[k];
+    let du = a.u - blk.u[k];
+    let dv = a.v - blk.v[k];
+    let v_dot_r = du.mul_add(dx, dv * dy);
+    let fdx = f * dx;
+    let fdy = f * dy;
+
+    acc.drho[k] = mass.mul_add(du.mul_add(fdx, dv * fdy), acc.drho[k]);
+
+    let mut pterm = a.p_rho2 + blk.p_rho2[k];
+    if TENSILE {
+        pterm += (a.tensile + tensile::coefficient(blk.p_rho2[k])) * tensile::factor(w, a.inv_w_dx);
+    }
+    if ARTIFICIAL {
+        let mu = a.h * v_dot_r * inv_r2eta;
+        let pi = -a.alpha_av * (a.c + blk.c[k]) * mu * inv_rho_sum;
+        pterm += if v_dot_r < F::ZERO { pi } else { F::ZERO };
+    }
+    let mut cx = -pterm;
+    let mut cy = -pterm;
+    let (mut ex, mut ey) = (F::ZERO, F::ZERO);
+    if LAMINAR {
+        let lv = a.lam * r2 * f * inv_r2eta * inv_rho_sum;
+        ex += lv * du;
+        ey += lv * dv;
+    }
+    if SPS {
+        let sxy = a.txy + blk.txy[k];
+        cx += a.txx + blk.txx[k];
+        cy += a.tyy + blk.tyy[k];
+        ex += sxy * fdy;
+        ey += sxy * fdx;
+    }
+    acc.ax[k] = mass.mul_add(cx.mul_add(fdx, ex), acc.ax[k]);
+    acc.ay[k] = mass.mul_add(cy.mul_add(fdy, ey), acc.ay[k]);
+
+    let vdu = blk.vol[k] * du;
+    let vdv = blk.vol[k] * dv;
+    acc.g[0][k] = (-vdu).mul_add(fdx, acc.g[0][k]);
+    acc.g[1][k] = (-vdu).mul_add(fdy, acc.g[1][k]);
+    acc.g[2][k] = (-vdv).mul_add(fdx, acc.g[2][k]);
+    acc.g[3][k] = (-vdv).mul_add(fdy, acc.g[3][k]);
+    acc.div_r[k] -= blk.vol[k] * r2 * f;
+    let mu = (a.h * v_dot_r * inv_r2eta).abs();
+    acc.mu_max[k] = acc.mu_max[k].max(if inside { mu } else { F::ZERO });
+    if a.xsph {
+        let wx = xsph::pair_weight(a.eps, mass * blk.fluid[k], a.rho, blk.rho[k], w);
+        acc.xs_u[k] -= wx * du;
+        acc.xs_v[k] -= wx * dv;
+    }
+}
+
+/// The kernel geometry of one block: the part behind the block's long sqrt → divide
+/// latency chain, computed in a pass of its own so that several blocks' chains are in
+/// flight at once (the mixed loop; see `mixed::fluid_particle`).
+#[derive(Clone, Copy)]
+pub(crate) struct Geometry<F: Lane, const L: usize> {
+    g: [[F; L]; 5],
+}
+
+#[inline(always)]
+pub(crate) fn geometry<F: Lane, K: Shape, const L: usize>(a: &Centre<F>, blk: &Block<F, L>) -> Geometry<F, L> {
+    let mut g = [[F::ZERO; L]; 5];
+    for k in 0..L {
+        let lane = lane_geometry::<F, K>(a, blk.dx[k], blk.dy[k], blk.rho[k]);
+        for (row, v) in g.iter_mut().zip(lane) {
+            row[k] = v;
+        }
+    }
+    Geometry { g }
+}
+
+/// The pair terms of one block whose geometry is known.
+#[inline(always)]
+pub(crate) fn terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+    a: &Centre<F>,
+    blk: &Block<F, L>,
+    geo: &Geometry<F, L>,
+    acc: &mut Acc<F, L>,
+) {
+    for k in 0..L {
+        let lane = std::array::from_fn(|m| geo.g[m][k]);
+        lane_terms::<F, L, TENSILE, ARTIFICIAL, LAMINAR, SPS>(a, blk, k, lane, acc);
+    }
+}
+
+/// Lanes of the f64 blocked pair loop: neighbours are gathered in blocks of `LANES` into
 /// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic so the
-/// compiler emits vector instructions (AVX-512: one register per field).
+/// compiler emits vector instructions (one ymm register per field).
+///
+/// The f64 loop keeps its own copy of the pair arithmetic: expressed through the generic
+/// `lane_geometry`/`lane_terms` of the mixed loop it measured 5 % slower (Rust example,
+/// 1 thread: 2.10·10⁶ vs 2.22·10⁶ particle-steps/s). Both are tested against
+/// `fluid_particle_scalar`.
 const LANES: usize = 4;
 
 #[derive(Clone, Copy)]
-struct Block {
+struct Block64 {
     x: [Real; LANES],
     y: [Real; LANES],
     u: [Real; LANES],
@@ -436,10 +688,11 @@ struct Block {
 #[inline(always)]
 fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
     p: &PairParams,
-    a: &NeighbourData,
-    nbrs: &[u32],
     data: &[NeighbourData],
+    a: usize,
+    nbrs: &[u32],
 ) -> Rates {
+    let a = &data[a];
     let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
     let lam = 4.0 * p.nu0;
     let z = [0.0; LANES];
@@ -456,7 +709,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let dummy = NeighbourData { x: a.x, y: a.y + 1.0e3, rho: a.rho, c: a.c, ..NeighbourData::default() };
     for chunk in nbrs.chunks(LANES) {
         let nb: [&NeighbourData; LANES] = std::array::from_fn(|k| if k < chunk.len() { &data[chunk[k] as usize] } else { &dummy });
-        let blk = Block {
+        let blk = Block64 {
             x: std::array::from_fn(|k| nb[k].x),
             y: std::array::from_fn(|k| nb[k].y),
             u: std::array::from_fn(|k| nb[k].u),
@@ -572,10 +825,11 @@ pub fn evaluate_reference(params: &PairParams, data: &[NeighbourData]) -> Vec<Ra
                 })
                 .collect();
             if data[a].is_fluid > 0.0 {
-                scalar_fn(params)(params, &data[a], &nbrs, data)
+                scalar_fn(params)(params, data, a, &nbrs)
             } else {
                 wall_particle(params, &data[a], &nbrs, data)
             }
         })
         .collect()
 }
+

@@ -1,0 +1,260 @@
+//! The mixed-precision pair loop (`numerics.precision = "mixed"`): the same pair terms
+//! as the f64 loop (`super::accumulate`, shared source), in f32 with 8 lanes.
+//!
+//! Each particle's neighbour-side data is one 64-byte record of 16 f32 (`Packed32`), so a
+//! block of 8 neighbours is 16 aligned 256-bit loads and two 8 × 8 transposes (AVX),
+//! instead of one scalar load and insert per field and neighbour.
+//!
+//! Precision: positions are stored as f32 pairs hi + lo (hi = f32(x), lo = f32(x − hi)),
+//! and the separation is formed as (hi_a − hi_b) + (lo_a − lo_b) with the periodic shift
+//! applied to the particle near the end of the period first: by Sterbenz's lemma hi_a −
+//! hi_b is exact for nearby particles, so r_ab carries about 1e-9 m of error in a 0.2 m
+//! flume, where f32(x) alone would carry 1.5e-8 m (1e-5 of Δx = 1.5 mm). P/ρ², τ/ρ², m/ρ
+//! are computed in f64 and rounded once. Sums are per-lane f32 over at most a few tens of
+//! terms, summed in f64; the centre particle's own velocity (dr/dt) and position (drag)
+//! stay f64. Everything outside the pair loop (state, EOS, integration, filters) is f64.
+use super::{geometry, pick_terms, terms, Acc, Block, Centre, FluidFn, Geometry, PairData, PairParams, Rates};
+use crate::config::KernelKind;
+use crate::eos::Eos;
+use crate::kernel::{CubicSplineShape, Shape, WendlandC2Shape};
+use crate::state::{ParticleKind, Particles};
+use crate::{tensile, Real};
+use rayon::prelude::*;
+
+const XH: usize = 0;
+const XL: usize = 1;
+const YH: usize = 2;
+const YL: usize = 3;
+const U: usize = 4;
+const V: usize = 5;
+const RHO: usize = 6;
+const MASS: usize = 7;
+const PRHO2: usize = 8;
+const VOL: usize = 9;
+const TXX: usize = 10;
+const TXY: usize = 11;
+const TYY: usize = 12;
+const FLUID: usize = 13;
+const C: usize = 14;
+const TENS: usize = 15;
+
+/// Lanes of the f32 loop.
+const L: usize = 8;
+
+/// Blocks whose kernel geometry is computed in one pass before their pair terms.
+const G: usize = 4;
+
+/// One particle's neighbour-side data in f32: x hi/lo, y hi/lo, u, v, ρ, m, P/ρ², m/ρ,
+/// τxx/ρ², τxy/ρ², τyy/ρ², is-fluid, c, R (tensile).
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+pub struct Packed32 {
+    pub f: [f32; 16],
+}
+
+/// The mixed-precision data: the f32 records and each particle's f64 (x, y, u, v).
+#[derive(Debug, Clone, Default)]
+pub struct MixedData {
+    pub recs: Vec<Packed32>,
+    pub exact: Vec<[Real; 4]>,
+}
+
+#[inline(always)]
+fn split(x: Real) -> (f32, f32) {
+    let hi = x as f32;
+    (hi, (x - hi as Real) as f32)
+}
+
+/// Fills the mixed data from the state (P already from the EOS).
+pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData) {
+    let n = particles.len();
+    data.recs.resize(n, Packed32::default());
+    data.exact.resize(n, [0.0; 4]);
+    data.recs.par_iter_mut().zip(data.exact.par_iter_mut()).enumerate().for_each(|(i, (d, e))| {
+        let rho = particles.rho[i];
+        let inv_rho2 = 1.0 / (rho * rho);
+        let p_rho2 = particles.p[i] * inv_rho2;
+        let (xh, xl) = split(particles.x[i]);
+        let (yh, yl) = split(particles.y[i]);
+        let fluid = if particles.kind[i] == ParticleKind::Fluid { 1.0 } else { 0.0 };
+        let f = [
+            xh,
+            xl,
+            yh,
+            yl,
+            particles.u[i] as f32,
+            particles.v[i] as f32,
+            rho as f32,
+            particles.mass[i] as f32,
+            p_rho2 as f32,
+            (particles.mass[i] / rho) as f32,
+            (particles.tau_xx[i] * inv_rho2) as f32,
+            (particles.tau_xy[i] * inv_rho2) as f32,
+            (particles.tau_yy[i] * inv_rho2) as f32,
+            fluid,
+            eos.sound_speed(rho) as f32,
+            tensile::coefficient(p_rho2) as f32,
+        ];
+        *d = Packed32 { f };
+        *e = [particles.x[i], particles.y[i], particles.u[i], particles.v[i]];
+    });
+}
+
+/// The 16 fields of 8 records as 16 columns of 8 lanes: two aligned 256-bit loads per
+/// record and two 8 × 8 transposes (AVX).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+#[inline(always)]
+fn columns(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
+    use std::arch::x86_64::*;
+    let mut out = [[0.0f32; L]; 16];
+    // SAFETY: AVX is enabled at compile time (cfg above); every record is 64-byte
+    // aligned (repr align(64)), so both 32-byte halves are aligned loads; the stores
+    // write whole 8-float rows of `out`.
+    unsafe {
+        for half in 0..2 {
+            let r: [__m256; L] = std::array::from_fn(|k| _mm256_load_ps(nb[k].f.as_ptr().add(8 * half)));
+            let t0 = _mm256_unpacklo_ps(r[0], r[1]);
+            let t1 = _mm256_unpackhi_ps(r[0], r[1]);
+            let t2 = _mm256_unpacklo_ps(r[2], r[3]);
+            let t3 = _mm256_unpackhi_ps(r[2], r[3]);
+            let t4 = _mm256_unpacklo_ps(r[4], r[5]);
+            let t5 = _mm256_unpackhi_ps(r[4], r[5]);
+            let t6 = _mm256_unpacklo_ps(r[6], r[7]);
+            let t7 = _mm256_unpackhi_ps(r[6], r[7]);
+            let u0 = _mm256_shuffle_ps::<0x44>(t0, t2);
+            let u1 = _mm256_shuffle_ps::<0xEE>(t0, t2);
+            let u2 = _mm256_shuffle_ps::<0x44>(t1, t3);
+            let u3 = _mm256_shuffle_ps::<0xEE>(t1, t3);
+            let u4 = _mm256_shuffle_ps::<0x44>(t4, t6);
+            let u5 = _mm256_shuffle_ps::<0xEE>(t4, t6);
+            let u6 = _mm256_shuffle_ps::<0x44>(t5, t7);
+            let u7 = _mm256_shuffle_ps::<0xEE>(t5, t7);
+            let cols = [
+                _mm256_permute2f128_ps::<0x20>(u0, u4),
+                _mm256_permute2f128_ps::<0x20>(u1, u5),
+                _mm256_permute2f128_ps::<0x20>(u2, u6),
+                _mm256_permute2f128_ps::<0x20>(u3, u7),
+                _mm256_permute2f128_ps::<0x31>(u0, u4),
+                _mm256_permute2f128_ps::<0x31>(u1, u5),
+                _mm256_permute2f128_ps::<0x31>(u2, u6),
+                _mm256_permute2f128_ps::<0x31>(u3, u7),
+            ];
+            for (j, c) in cols.iter().enumerate() {
+                _mm256_storeu_ps(out[8 * half + j].as_mut_ptr(), *c);
+            }
+        }
+    }
+    out
+}
+
+/// The 16 fields of the records as 16 columns (portable form).
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+#[inline(always)]
+fn columns(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
+    std::array::from_fn(|j| std::array::from_fn(|k| nb[k].f[j]))
+}
+
+/// The f32 blocked pair loop of fluid particle a.
+#[inline(always)]
+fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+    p: &PairParams,
+    data: &MixedData,
+    a: usize,
+    nbrs: &[u32],
+) -> Rates {
+    let recs = &data.recs;
+    let af = &recs[a].f;
+    let centre = Centre::new(p, af[U], af[V], af[RHO], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]]);
+    let mut acc = Acc::<f32, L>::new();
+    // The period as hi + lo, and half of it for the minimum-image test.
+    let (lh, ll, half) = match p.periodic.length {
+        Some(len) => {
+            let (h, l) = split(len);
+            (h, l, (0.5 * len) as f32)
+        }
+        None => (0.0, 0.0, f32::INFINITY),
+    };
+    let (axh, axl, ayh, ayl) = (af[XH], af[XL], af[YH], af[YL]);
+    // A massless dummy 1 km above pads the last block: outside the support, adds zero.
+    let mut dummy = Packed32::default();
+    dummy.f[XH] = axh;
+    dummy.f[YH] = ayh + 1.0e3;
+    dummy.f[RHO] = af[RHO];
+    dummy.f[C] = af[C];
+    let block = |chunk: &[u32]| {
+        let nb: [&Packed32; L] = std::array::from_fn(|k| if k < chunk.len() { &recs[chunk[k] as usize] } else { &dummy });
+        let col = columns(&nb);
+        Block::<f32, L> {
+            dx: std::array::from_fn(|k| {
+                let (bxh, bxl) = (col[XH][k], col[XL][k]);
+                let d = axh - bxh;
+                // Shift whichever particle lies near the end of the period.
+                let (sa, sla) = if d > half { (lh, ll) } else { (0.0, 0.0) };
+                let (sb, slb) = if d < -half { (lh, ll) } else { (0.0, 0.0) };
+                ((axh - sa) - (bxh - sb)) + ((axl - sla) - (bxl - slb))
+            }),
+            dy: std::array::from_fn(|k| (ayh - col[YH][k]) + (ayl - col[YL][k])),
+            u: col[U],
+            v: col[V],
+            rho: col[RHO],
+            mass: col[MASS],
+            p_rho2: col[PRHO2],
+            vol: col[VOL],
+            c: col[C],
+            txx: col[TXX],
+            txy: col[TXY],
+            tyy: col[TYY],
+            fluid: col[FLUID],
+        }
+    };
+    // Two passes over groups of G blocks: first every block's gather and kernel geometry
+    // (short independent iterations, so several sqrt → divide chains overlap), then
+    // their pair terms. One pass per block left the loop waiting on that chain.
+    let mut blocks = [std::mem::MaybeUninit::<(Block<f32, L>, Geometry<f32, L>)>::uninit(); G];
+    for group in nbrs.chunks(G * L) {
+        let nblocks = group.len().div_ceil(L);
+        for (slot, chunk) in blocks.iter_mut().zip(group.chunks(L)) {
+            let blk = block(chunk);
+            let geo = geometry::<f32, K, L>(&centre, &blk);
+            slot.write((blk, geo));
+        }
+        for slot in &blocks[..nblocks] {
+            // SAFETY: the first `nblocks` slots were written in the loop above.
+            let (blk, geo) = unsafe { slot.assume_init_ref() };
+            terms::<f32, L, TENSILE, ARTIFICIAL, LAMINAR, SPS>(&centre, blk, geo, &mut acc);
+        }
+    }
+    let e = &data.exact[a];
+    acc.finish(p, e[1], e[2], e[3])
+}
+
+impl PairData for MixedData {
+    #[inline(always)]
+    fn is_fluid(&self, a: usize) -> bool {
+        self.recs[a].f[FLUID] > 0.0
+    }
+
+    fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
+        pick_terms!(fluid_particle, p)
+    }
+
+    /// Continuity of a wall particle, in f64 from the exact positions and velocities.
+    #[inline(always)]
+    fn wall(&self, p: &PairParams, a: usize, nbrs: &[u32]) -> Rates {
+        let ea = &self.exact[a];
+        let mut drho = 0.0;
+        for &b in nbrs {
+            let eb = &self.exact[b as usize];
+            let dx = p.periodic.dx(ea[0], eb[0]);
+            let dy = ea[1] - eb[1];
+            let r2 = dx * dx + dy * dy;
+            if r2 >= p.support2 {
+                continue;
+            }
+            let f = p.kernel.f(r2.sqrt());
+            // v_a = 0 for a wall.
+            drho += self.recs[b as usize].f[MASS] as Real * (-eb[2] * dx - eb[3] * dy) * f;
+        }
+        Rates { drho, ..Rates::default() }
+    }
+}

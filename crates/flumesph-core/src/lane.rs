@@ -1,0 +1,69 @@
+//! The arithmetic type of the pair loop: f64 (the paper's precision) or f32 (the
+//! `mixed` precision: pair arithmetic in f32, separations differenced in f64, state,
+//! integration and per-particle sums' results in f64). The pair loop is generic over it,
+//! so both precisions run the same source.
+use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+
+pub trait Lane:
+    Copy
+    + Default
+    + Send
+    + Sync
+    + PartialOrd
+    + std::fmt::Debug
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + std::iter::Sum
+    + 'static
+{
+    const ZERO: Self;
+    /// Vector lanes of the blocked pair loop for this type (one 256-bit register).
+    const LANES: usize;
+    fn of(x: f64) -> Self;
+    fn to_f64(self) -> f64;
+    fn mul_add(self, a: Self, b: Self) -> Self;
+    fn sqrt(self) -> Self;
+    fn max(self, other: Self) -> Self;
+    fn abs(self) -> Self;
+}
+
+macro_rules! lane {
+    ($t:ty, $lanes:expr) => {
+        impl Lane for $t {
+            const ZERO: Self = 0.0;
+            const LANES: usize = $lanes;
+            #[inline(always)]
+            fn of(x: f64) -> Self {
+                x as $t
+            }
+            #[inline(always)]
+            fn to_f64(self) -> f64 {
+                self as f64
+            }
+            #[inline(always)]
+            fn mul_add(self, a: Self, b: Self) -> Self {
+                <$t>::mul_add(self, a, b)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline(always)]
+            fn max(self, other: Self) -> Self {
+                <$t>::max(self, other)
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+        }
+    };
+}
+
+lane!(f64, 4);
+lane!(f32, 8);
