@@ -65,6 +65,7 @@ def core_config(case: Case) -> dict[str, Any]:
         "density_filter": case["numerics.density_filter"],
         "filter_interval": case["numerics.filter_interval"],
         "integrator": case["numerics.integrator"],
+        "verlet_interval": case["numerics.verlet_interval"],
         "cfl": case["numerics.cfl"],
         "dt_min": case["numerics.dt_min"],
         "density_band": case["numerics.density_band"],

@@ -30,21 +30,30 @@ def test_coarse_condition_1_holds_the_column_velocity():
     assert surface == pytest.approx(case["domain.depth"] - 0.001, abs=0.0015)  # 45 mm laid out at Δx = 3 mm
 
 
-def test_mixed_precision_follows_the_f64_run():
-    """The fast profile's arithmetic (`numerics.precision = "mixed"`): over these steps the
-    two runs are the same flow (chaos has not yet amplified the f32 rounding: measured equal
-    to 6 digits in U and in the surface). Asserted: U within 1e-4 relative, surface within
-    1 µm, and the mixed run holds the column velocity like the f64 one."""
+@pytest.mark.parametrize(
+    "levers",
+    [
+        {"numerics.precision": "mixed"},
+        {"numerics.integrator": "verlet"},
+        {"numerics.precision": "mixed", "numerics.integrator": "verlet"},
+    ],
+    ids=["mixed", "verlet", "mixed+verlet"],
+)
+def test_fast_levers_follow_the_paper_settings(levers):
+    """The speed levers (docs/performance.md) against the paper's f64 predictor-corrector on
+    the same start: over these steps the runs are the same flow (chaos has not yet amplified
+    the differences: measured equal to 5-6 digits in U and in the surface). Asserted: U within
+    1e-4 relative, surface within 1 µm, and the fast run holds the column velocity."""
     case = coarse_condition_1()
     out = {}
-    for prec in ("f64", "mixed"):
-        sim = Simulation(case.with_overrides({"numerics.precision": prec}))
+    for name, ov in (("paper", {}), ("fast", levers)):
+        sim = Simulation(case.with_overrides(ov))
         sim._solver.step(STEPS)
-        out[prec] = sim.statistics.measure(sim.particles())
-    (u64, s64), (u32, s32) = out["f64"], out["mixed"]
-    assert u32 == pytest.approx(u64, rel=1e-4)
-    assert abs(s32 - s64) < 1e-6
-    assert abs(u32 / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
+        out[name] = sim.statistics.measure(sim.particles())
+    (u0, s0), (u1, s1) = out["paper"], out["fast"]
+    assert u1 == pytest.approx(u0, rel=1e-4)
+    assert abs(s1 - s0) < 1e-6
+    assert abs(u1 / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
 
 
 def test_bed_drag_slows_the_flow():

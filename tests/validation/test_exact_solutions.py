@@ -7,9 +7,18 @@ import pytest
 from flumesph import Case, Simulation
 from flumesph.analysis import poiseuille_series
 
+# The exact solutions are checked with both time integrators where both apply, to the same
+# tolerance: the solutions do not depend on the scheme, so neither may the errors beyond
+# their bounds. The viscous benchmarks are refused for Verlet (see the last test).
+INTEGRATORS = pytest.mark.parametrize("integrator", ["predictor-corrector", "verlet"])
 
-def test_poiseuille_matches_the_series_solution():
-    case = Case.preset("poiseuille")
+
+def preset(name, integrator):
+    return Case.preset(name).with_overrides({"numerics.integrator": integrator})
+
+
+def test_poiseuille_matches_the_series_solution(integrator="predictor-corrector"):
+    case = preset("poiseuille", integrator)
     sim = Simulation(case)
     F, L, nu = case["body_force.x"], case["domain.height"], case["fluid.viscosity"]
     errors = {}
@@ -26,8 +35,8 @@ def test_poiseuille_matches_the_series_solution():
     assert max(errors.values()) < 0.03, errors
 
 
-def test_incline_matches_the_laminar_profile():
-    case = Case.preset("incline")
+def test_incline_matches_the_laminar_profile(integrator="predictor-corrector"):
+    case = preset("incline", integrator)
     sim = Simulation(case)
     gx = case.gravity_vector()[0]
     nu = case["fluid.viscosity"]
@@ -49,8 +58,9 @@ def test_incline_matches_the_laminar_profile():
     assert np.ptp(y[top]) < 0.2 * case["numerics.dx"]
 
 
-def test_still_water_is_hydrostatic():
-    case = Case.preset("still-water")
+@INTEGRATORS
+def test_still_water_is_hydrostatic(integrator):
+    case = preset("still-water", integrator)
     sim = Simulation(case)
     n0 = sim.n_fluid
     H = 0.05
@@ -71,3 +81,15 @@ def test_still_water_is_hydrostatic():
     top = y > np.percentile(y, 97)
     assert np.ptp(y[top]) < 2 * case["numerics.dx"]
     assert np.hypot(p["u"][fluid], p["v"][fluid]).max() < 0.03
+
+
+@pytest.mark.parametrize("name", ["poiseuille", "incline"])
+def test_verlet_is_refused_where_viscosity_limits_the_step(name):
+    """Leapfrog amplifies diffusion by ≈ 1 + Δt/Δt_ν per step between corrective steps. With
+    the check switched off these two benchmarks blew up (incline: density out of band at step
+    93) or failed the 2 % bound on v; the solver refuses them with a message that names the
+    field and the remedy."""
+    from flumesph.errors import CaseError
+
+    with pytest.raises(CaseError, match="numerics.integrator"):
+        Simulation(preset(name, "verlet"))

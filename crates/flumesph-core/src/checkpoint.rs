@@ -12,7 +12,7 @@ use crate::solver::Solver;
 use crate::state::ParticleKind;
 use crate::Real;
 
-const MAGIC: &[u8; 8] = b"FSPHCK01";
+const MAGIC: &[u8; 8] = b"FSPHCK02";
 
 #[derive(Default)]
 struct Writer(Vec<u8>);
@@ -122,7 +122,7 @@ impl Solver {
             w.f64(v);
         }
         let p = &self.particles;
-        for a in [&p.x, &p.y, &p.u, &p.v, &p.rho, &p.p, &p.mass, &p.tau_xx, &p.tau_xy, &p.tau_yy, &p.nu_t] {
+        for a in [&p.x, &p.y, &p.u, &p.v, &p.rho, &p.p, &p.mass, &p.tau_xx, &p.tau_xy, &p.tau_yy, &p.nu_t, &p.u_prev, &p.v_prev, &p.rho_prev] {
             w.f64s(a);
         }
         w.bytes(&p.kind.iter().map(|k| *k as u8).collect::<Vec<u8>>());
@@ -166,8 +166,8 @@ impl Solver {
         for v in times.iter_mut() {
             *v = r.f64()?;
         }
-        let mut arrays = Vec::with_capacity(11);
-        for _ in 0..11 {
+        let mut arrays = Vec::with_capacity(14);
+        for _ in 0..14 {
             let a = r.f64s(n)?;
             if a.len() != n {
                 return Err(CoreError::Checkpoint(format!(
@@ -222,6 +222,7 @@ impl Solver {
         let mut it = arrays.into_iter();
         for dst in [
             &mut p.x, &mut p.y, &mut p.u, &mut p.v, &mut p.rho, &mut p.p, &mut p.mass, &mut p.tau_xx, &mut p.tau_xy, &mut p.tau_yy, &mut p.nu_t,
+            &mut p.u_prev, &mut p.v_prev, &mut p.rho_prev,
         ] {
             *dst = it.next().unwrap();
         }

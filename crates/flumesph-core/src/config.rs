@@ -60,6 +60,9 @@ pub enum FilterKind {
 pub enum IntegratorKind {
     /// SPHysics predictor-corrector (Monaghan 1989): two force evaluations per step.
     PredictorCorrector,
+    /// SPHysics Verlet (Verlet 1967; Monaghan 1989 form): one force evaluation per step,
+    /// with a first-order corrective step every `verlet_interval` steps.
+    Verlet,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -112,6 +115,10 @@ pub struct BedDragConfig {
     /// `resolution_independent` replaces the per-particle strip by the drag per unit
     /// bed area (see bed/drag.rs).
     pub resolution_independent: bool,
+}
+
+fn default_verlet_interval() -> u32 {
+    50
 }
 
 fn default_true() -> bool {
@@ -167,6 +174,10 @@ pub struct SolverConfig {
     /// Steps between density filter applications.
     pub filter_interval: u32,
     pub integrator: IntegratorKind,
+    /// Verlet: steps between corrective (Euler) steps that re-couple φⁿ and φ^{n−1}
+    /// (SPHysics: 50).
+    #[serde(default = "default_verlet_interval")]
+    pub verlet_interval: u32,
     pub cfl: Real,
     /// A step below this Δt is a blow-up, s.
     pub dt_min: Real,
@@ -223,6 +234,7 @@ impl SolverConfig {
             density_filter: FilterKind::None,
             filter_interval: 30,
             integrator: IntegratorKind::PredictorCorrector,
+            verlet_interval: 50,
             cfl: 0.15,
             dt_min: 1.0e-12,
             density_band: 0.2,
@@ -274,6 +286,12 @@ impl SolverConfig {
         if self.filter_interval == 0 {
             return Err(CoreError::config(
                 "numerics.filter_interval",
+                "must be ≥ 1 step",
+            ));
+        }
+        if self.verlet_interval == 0 {
+            return Err(CoreError::config(
+                "numerics.verlet_interval",
                 "must be ≥ 1 step",
             ));
         }

@@ -3,12 +3,13 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::config::{DepthSource, FilterKind, Precision, SolverConfig, TurbulenceKind};
+use crate::config::{DepthSource, FilterKind, IntegratorKind, Precision, SolverConfig, TurbulenceKind};
 use crate::eos::Eos;
 use crate::error::CoreError;
 use crate::forces::{self, NeighbourData, PairParams, Rates};
 use crate::geometry::{self, GeometrySpec, InitialVelocity};
 use crate::integrator::predictor_corrector::{self, Saved};
+use crate::integrator::verlet;
 use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
@@ -109,6 +110,8 @@ pub struct Solver {
     bounds: Bounds,
     /// (max fluid speed, max fluid acceleration) at the last Δt pass.
     motion_bounds: (Real, Real),
+    /// The viscous Δt bound at the last Δt pass, s.
+    viscous_dt: Real,
     pool: Threads,
 }
 
@@ -193,6 +196,7 @@ impl Solver {
             bin_width,
             bounds,
             motion_bounds: (0.0, 0.0),
+            viscous_dt: Real::INFINITY,
             pool,
         };
         let pool = solver.pool.active_pool();
@@ -204,6 +208,7 @@ impl Solver {
             solver.apply_scan(&scan);
             // The first step's reach check: speeds are known, accelerations from here.
         });
+        solver.check_verlet()?;
         Ok(solver)
     }
 
@@ -442,11 +447,33 @@ impl Solver {
         } else {
             0.0
         } + s.nu_t_max;
-        self.dt = (self.config.cfl * s.dt_bound).min(timestep::viscous_bound(self.config.h, nu));
+        self.viscous_dt = timestep::viscous_bound(self.config.h, nu);
+        self.dt = (self.config.cfl * s.dt_bound).min(self.viscous_dt);
         self.motion_bounds = (s.speed2_max.sqrt(), s.accel2_max.sqrt());
     }
 
-    /// One predictor-corrector step.
+    /// Verlet's leapfrog form amplifies diffusion: the stiffest viscous mode grows by about
+    /// 1 + Δt/Δt_ν per step between corrective steps (Δt_ν the viscous bound), so the
+    /// scheme is refused unless verlet_interval · Δt ≤ Δt_ν (growth ≲ e between corrective
+    /// steps). Flume flows at c₀ = 60 m/s sit near 0.15; viscous benchmarks near 50.
+    fn check_verlet(&self) -> Result<(), CoreError> {
+        let n = self.config.verlet_interval as Real;
+        if self.config.integrator == IntegratorKind::Verlet && n * self.dt > self.viscous_dt {
+            return Err(CoreError::config(
+                "numerics.integrator",
+                format!(
+                    "\"verlet\" is unstable where viscosity limits the time step: numerics.verlet_interval × Δt = {} × {:.3e} s exceeds the viscous bound {:.3e} s (the leapfrog form amplifies diffusion between corrective steps); use \"predictor-corrector\" or a numerics.verlet_interval ≤ {}",
+                    self.config.verlet_interval,
+                    self.dt,
+                    self.viscous_dt,
+                    (self.viscous_dt / self.dt).floor().max(1.0)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// One time step (predictor-corrector or Verlet, as configured).
     pub fn step(&mut self) -> Result<(), CoreError> {
         let target = self.steps + 1;
         self.drive(|s| s.steps < target, None).map(|_| ())
@@ -499,16 +526,27 @@ impl Solver {
             self.update_column_surface();
         }
         let dt = self.dt;
-        let t = Instant::now();
-        self.saved.save(&self.particles);
-        self.times.integrate += t.elapsed().as_secs_f64();
-        // The rates at n are those of the last evaluation when nothing changed since
-        // (positions, velocities, densities at n): true after the previous corrector only
-        // if we evaluate at n here, as SPHysics does.
-        self.evaluate();
-        self.advance_from_saved(0.5 * dt); // predictor
-        self.evaluate();
-        self.advance_from_saved(dt); // corrector and extrapolation
+        match self.config.integrator {
+            IntegratorKind::PredictorCorrector => {
+                let t = Instant::now();
+                self.saved.save(&self.particles);
+                self.times.integrate += t.elapsed().as_secs_f64();
+                // The rates at n are those of the last evaluation when nothing changed since
+                // (positions, velocities, densities at n): true after the previous corrector
+                // only if we evaluate at n here, as SPHysics does.
+                self.evaluate();
+                self.advance_from_saved(0.5 * dt); // predictor
+                self.evaluate();
+                self.advance_from_saved(dt); // corrector and extrapolation
+            }
+            IntegratorKind::Verlet => {
+                self.evaluate();
+                let t = Instant::now();
+                let corrective = self.steps % self.config.verlet_interval as u64 == 0;
+                verlet::advance(&mut self.particles, &self.rates, dt, corrective, &self.eos, self.periodic);
+                self.times.integrate += t.elapsed().as_secs_f64();
+            }
+        }
         self.steps += 1;
         self.time += dt;
         if self.config.density_filter != FilterKind::None
@@ -523,6 +561,7 @@ impl Solver {
         }
         self.apply_scan(&scan);
         self.times.checks += t.elapsed().as_secs_f64();
+        self.check_verlet()?;
         if !(self.dt >= self.config.dt_min) {
             return Err(CoreError::Instability {
                 time: self.time,
@@ -563,9 +602,16 @@ impl Solver {
             &mut self.filtered,
         );
         self.mls_fallbacks += fallbacks as u64;
-        for (i, rho) in self.particles.rho.iter_mut().enumerate() {
-            if self.particles.kind[i] == ParticleKind::Fluid {
-                *rho = self.filtered[i];
+        // Verlet carries ρ^{n−1} too: it gets the same correction, so the filter acts on
+        // both of the interleaved sequences the leapfrog form advances.
+        let verlet = self.config.integrator == IntegratorKind::Verlet;
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            if p.kind[i] == ParticleKind::Fluid {
+                if verlet {
+                    p.rho_prev[i] += self.filtered[i] - p.rho[i];
+                }
+                p.rho[i] = self.filtered[i];
             }
         }
         self.update_pressure();

@@ -28,6 +28,10 @@ pub struct Particles {
     pub tau_yy: Vec<Real>,
     /// Turbulent eddy viscosity ν_t from the last evaluation, m²/s.
     pub nu_t: Vec<Real>,
+    /// u, v, ρ one step back (the Verlet integrator's φ^{n−1}; unused otherwise).
+    pub u_prev: Vec<Real>,
+    pub v_prev: Vec<Real>,
+    pub rho_prev: Vec<Real>,
 }
 
 impl Particles {
@@ -62,6 +66,9 @@ impl Particles {
         self.tau_xy.push(0.0);
         self.tau_yy.push(0.0);
         self.nu_t.push(0.0);
+        self.u_prev.push(u);
+        self.v_prev.push(v);
+        self.rho_prev.push(rho);
     }
 
     pub fn n_fluid(&self) -> usize {
@@ -94,6 +101,9 @@ impl Particles {
             &mut self.tau_xy,
             &mut self.tau_yy,
             &mut self.nu_t,
+            &mut self.u_prev,
+            &mut self.v_prev,
+            &mut self.rho_prev,
         ] {
             apply(field, order, scratch);
         }

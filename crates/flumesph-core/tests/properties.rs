@@ -1,7 +1,7 @@
 //! Properties of the assembled solver: zero force on a uniform lattice, momentum
 //! conservation, exact mass conservation, thread-count independence, and the optimised
 //! neighbour-list evaluation against an O(N²) reference.
-use flumesph_core::config::{FilterKind, KernelKind, TurbulenceKind, ViscosityKind};
+use flumesph_core::config::{FilterKind, IntegratorKind, KernelKind, TurbulenceKind, ViscosityKind};
 use flumesph_core::forces::{self, PairParams};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
@@ -253,8 +253,15 @@ fn neighbour_list_matches_all_pairs_reference() {
 #[test]
 fn a_restored_checkpoint_continues_with_the_same_bits() {
     // Mixing length with the column depth (bins between updates), drag, MLS and SPS lag:
-    // every piece of carried state. Save at step 23 (not a multiple of the filter or depth
-    // intervals), continue both the original and a fresh solver loaded from the bytes.
+    // every piece of carried state (with Verlet, φ^{n−1} too). Save at step 23 (not a
+    // multiple of the filter, depth or Verlet intervals), continue both the original and a
+    // fresh solver loaded from the bytes.
+    for integrator in [IntegratorKind::PredictorCorrector, IntegratorKind::Verlet] {
+        restored_checkpoint_case(integrator);
+    }
+}
+
+fn restored_checkpoint_case(integrator: IntegratorKind) {
     let dx = 1.0e-3;
     let mut c = config_all_terms(dx, KernelKind::CubicSpline);
     c.density_filter = FilterKind::Mls;
@@ -265,6 +272,8 @@ fn a_restored_checkpoint_continues_with_the_same_bits() {
     c.mixing_length.total_depth = 0.015;
     c.bed_drag.enabled = true;
     c.bed_drag.roughness_height = 0.004;
+    c.integrator = integrator;
+    c.verlet_interval = 10;
     let spec = GeometrySpec::Flume { length: 0.04, depth: 0.015 };
     let init = InitialVelocity::Uniform { u: 0.1 };
     let mut a = Solver::from_geometry(c.clone(), &spec, 2, &init).unwrap();
@@ -286,6 +295,7 @@ fn a_restored_checkpoint_continues_with_the_same_bits() {
     assert_eq!(a.particles.u, b.particles.u);
     assert_eq!(a.particles.rho, b.particles.rho);
     assert_eq!(a.particles.tau_xy, b.particles.tau_xy);
+    assert_eq!(a.particles.rho_prev, b.particles.rho_prev);
     assert_eq!(a.particles.id, b.particles.id);
     // damaged or foreign checkpoints are refused without touching the state
     let before = b.save_state();
@@ -366,4 +376,33 @@ fn mixed_precision_matches_the_f64_reference() {
             }
         }
     }
+}
+
+#[test]
+fn verlet_follows_the_predictor_corrector_on_a_flume() {
+    // An inertia-dominated flume (c₀ = 60 m/s, ν = 10⁻⁶): both schemes are second order in
+    // Δt and take the same Δt here, so over 400 steps (≈ 4 ms) the states may differ by
+    // O(Δt²) per unit time. Measured: max |Δu| = 2.9e-7 m/s (1.5e-6 of U), mean u equal to
+    // 2.5e-8 m/s. Asserted: 1e-5 and 1e-6 m/s (a dropped, doubled or mis-timed term misses
+    // by more than 1e-4).
+    let mut runs = Vec::new();
+    for integrator in [IntegratorKind::PredictorCorrector, IntegratorKind::Verlet] {
+        let mut c = SolverConfig::with_dx(0.002);
+        c.threads = 1;
+        c.integrator = integrator;
+        c.gravity = [0.04, -9.81];
+        let spec = GeometrySpec::Flume { length: 0.04, depth: 0.02 };
+        let mut s = Solver::from_geometry(c, &spec, 2, &InitialVelocity::Uniform { u: 0.2 }).unwrap();
+        for _ in 0..400 {
+            s.step().unwrap();
+        }
+        runs.push(s);
+    }
+    let (pc, vt) = (&runs[0], &runs[1]);
+    assert_eq!(pc.particles.id, vt.particles.id);
+    let du = pc.particles.u.iter().zip(&vt.particles.u).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+    let mean = |s: &Solver| s.particles.u.iter().sum::<Real>() / s.particles.len() as Real;
+    eprintln!("max |du| = {du:.3e} m/s, mean u {} vs {}", mean(pc), mean(vt));
+    assert!(du < 1e-5, "max |du| = {du}");
+    assert!((mean(pc) - mean(vt)).abs() < 1e-6, "{} vs {}", mean(pc), mean(vt));
 }

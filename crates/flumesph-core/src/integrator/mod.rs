@@ -1,2 +1,3 @@
 //! Time integration.
 pub mod predictor_corrector;
+pub mod verlet;
