@@ -1,5 +1,6 @@
 """The 1D column model: steady uniform open-channel flow in one vertical column with the
-same laminar viscosity, mixing-length eddy viscosity and sphere-bed drag as the SPH model.
+same laminar viscosity, mixing-length eddy viscosity (or the Smagorinsky one, a constant
+mixing length C_s Δ in a column) and sphere-bed drag as the SPH model.
 
     0 = g_x + f_x + (1/ρ) dτ/dy − C_d l_r(y) u|u| / (Δx_d b),
     τ/ρ = (ν + l_m(y)² |du/dy|) du/dy,     u(0) = 0 (flume bed),   τ(H) = 0 (free surface),
@@ -41,6 +42,9 @@ class ColumnParameters:
     drag_length: float  # Δx_d, m
     unit_width: float  # b, m
     datum: float  # y0 = h_d − 4 mm, m: the depth-average is taken over [y0, H]
+    # Smagorinsky closure: ν_t = (C_s Δ)²|S| is, in a column (|S| = |du/dy|), a mixing length
+    # that is the constant C_s Δ; 0 when the case uses another closure.
+    smagorinsky_length: float = 0.0
 
     @classmethod
     def from_case(cls, case: Case) -> "ColumnParameters":
@@ -64,6 +68,11 @@ class ColumnParameters:
             drag_length=REFERENCE_DX if case["bed.drag_form"] == "resolution-independent" else case["numerics.dx"],
             unit_width=case["bed.unit_width"],
             datum=case.datum if drag else 0.0,
+            smagorinsky_length=(
+                case["turbulence.smagorinsky_cs"] * (case["turbulence.filter_width"] or dx / np.sqrt(2.0))
+                if case["turbulence.model"] == "smagorinsky"
+                else 0.0
+            ),
         )
 
 
@@ -114,16 +123,20 @@ def _shear_rate(tau: np.ndarray, nu: float, lm2: np.ndarray | float) -> np.ndarr
 def solve(params: ColumnParameters, n: int = 2000, rho: float = 1000.0) -> ColumnSolution:
     """Steady profile u(y) on n intervals of [0, H]."""
     p = params
-    if p.nu <= 0 and not p.turbulence:
-        raise ValueError("the column model needs a laminar viscosity or the mixing-length closure")
+    if p.nu <= 0 and not p.turbulence and p.smagorinsky_length <= 0:
+        raise ValueError("the column model needs a laminar viscosity or a turbulence closure")
     if p.gx <= 0:
         raise ValueError(f"the column model needs a positive streamwise forcing (slope or body force), got {p.gx:g} m/s²")
     H = p.depth
     y = np.linspace(0.0, H, n + 1)
     dy = H / n
     ym = y[:-1] + 0.5 * dy  # midpoints
-    lm2_nodes = mixing_length(y, H, p.kappa, p.lam) ** 2 if p.turbulence else np.zeros_like(y)
-    lm2_mid = mixing_length(ym, H, p.kappa, p.lam) ** 2 if p.turbulence else np.zeros_like(ym)
+    if p.turbulence:
+        lm2_nodes = mixing_length(y, H, p.kappa, p.lam) ** 2
+        lm2_mid = mixing_length(ym, H, p.kappa, p.lam) ** 2
+    else:  # Smagorinsky: constant C_s Δ; laminar: 0
+        lm2_nodes = np.full_like(y, p.smagorinsky_length**2)
+        lm2_mid = np.full_like(ym, p.smagorinsky_length**2)
     cdrag_nodes = p.drag_coefficient * half_chord(y, 0.5 * p.sphere_diameter, p.roughness_height) / (p.drag_length * p.unit_width) if p.drag else np.zeros_like(y)
     cdrag_mid = p.drag_coefficient * half_chord(ym, 0.5 * p.sphere_diameter, p.roughness_height) / (p.drag_length * p.unit_width) if p.drag else np.zeros_like(ym)
 

@@ -72,6 +72,22 @@ def test_column_laminar_no_drag_gives_the_parabola():
     assert sol.depth_averaged_velocity_ms == pytest.approx(2 / 3 * exact.max(), rel=1e-5)
 
 
+def test_column_smagorinsky_is_a_constant_mixing_length():
+    """Known answer: with ν_t = l²|u'| and l = C_s Δ constant, no drag and ν → 0,
+    τ/ρ = g S (H − y) = l² u'² gives u(y) = (2/3)(√(gS)/l)(H^{3/2} − (H − y)^{3/2}).
+    ν = 1e-9 m²/s changes u by ~ν/(l u*) ≈ 1e-4 relative near the bed; 1e-3 bounds it."""
+    H, gx, cs, delta = 0.05, 9.81 * math.sin(math.atan(0.003)), 0.6, 0.0015 / math.sqrt(2)
+    l = cs * delta
+    p = ColumnParameters(depth=H, gx=gx, nu=1e-9, turbulence=False, kappa=0.41, lam=0.09, drag=False, sphere_diameter=0.025, roughness_height=0.01,
+                         drag_coefficient=0.8, drag_length=0.0015, unit_width=1.0, datum=0.0, smagorinsky_length=l)
+    sol = solve(p)
+    exact = 2 / 3 * math.sqrt(gx) / l * (H**1.5 - (H - sol.y_m) ** 1.5)
+    assert np.max(np.abs(sol.u_ms - exact)) < 1e-3 * exact.max()
+    # from a case: turbulence.model = "smagorinsky" uses C_s Δ (Δ = Δx/√2 unless set)
+    c = Case.preset("condition-3").with_overrides({"turbulence.model": "smagorinsky", "turbulence.smagorinsky_cs": cs})
+    assert ColumnParameters.from_case(c).smagorinsky_length == pytest.approx(cs * c["numerics.dx"] / math.sqrt(2))
+
+
 def test_column_momentum_balance_above_the_roughness():
     """Above the spheres there is no drag, so the total stress is the weight of the water
     above: τ(y) = ρ g S₀ (H − y) (the linear law of the paper's Eq. 19)."""
