@@ -34,6 +34,7 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "steps": steps,
         "repeats": repeats,
         "precision": case["numerics.precision"],
+        "integrator": case["numerics.integrator"],
         "cpu": cpu_model(),
         "cpu_count": os.cpu_count(),
         "particle_steps_per_s": {},
