@@ -71,7 +71,7 @@ pub enum Precision {
     /// Everything in f64 (the paper's and SPHysics' double precision).
     #[default]
     F64,
-    /// The pair loop in f32 (separations differenced in f64 first); state, integration,
+    /// The pair loop in f32 (separations from hi/lo f32 pairs of the f64 positions); state, integration,
     /// filters and the sums' results in f64.
     Mixed,
 }

@@ -1,7 +1,8 @@
 //! The arithmetic type of the pair loop: f64 (the paper's precision) or f32 (the
-//! `mixed` precision: pair arithmetic in f32, separations differenced in f64, state,
-//! integration and per-particle sums' results in f64). The pair loop is generic over it,
-//! so both precisions run the same source.
+//! `mixed` precision: pair arithmetic in f32, separations from hi/lo f32 pairs of the positions, state,
+//! integration and per-particle sums' results in f64). The mixed loop's pair arithmetic
+//! (`forces::lane_geometry`, `forces::lane_terms`) and the kernel shapes are generic over
+//! it; the f64 loop keeps its own copy (see `forces`).
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 pub trait Lane:
@@ -22,8 +23,6 @@ pub trait Lane:
     + 'static
 {
     const ZERO: Self;
-    /// Vector lanes of the blocked pair loop for this type (one 256-bit register).
-    const LANES: usize;
     fn of(x: f64) -> Self;
     fn to_f64(self) -> f64;
     fn mul_add(self, a: Self, b: Self) -> Self;
@@ -33,10 +32,9 @@ pub trait Lane:
 }
 
 macro_rules! lane {
-    ($t:ty, $lanes:expr) => {
+    ($t:ty) => {
         impl Lane for $t {
             const ZERO: Self = 0.0;
-            const LANES: usize = $lanes;
             #[inline(always)]
             fn of(x: f64) -> Self {
                 x as $t
@@ -65,5 +63,5 @@ macro_rules! lane {
     };
 }
 
-lane!(f64, 4);
-lane!(f32, 8);
+lane!(f64);
+lane!(f32);
