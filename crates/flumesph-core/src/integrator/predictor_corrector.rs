@@ -3,13 +3,11 @@
 //! correct   φ^{n+½} = φⁿ + (Δt/2) (dφ/dt)^{n+½},  then  φ^{n+1} = 2φ^{n+½} − φⁿ = φⁿ + Δt (dφ/dt)^{n+½}.
 //! Wall particles update ρ only (clamped to ρ ≥ ρ₀, see boundary/dynamic.rs).
 //! The pressure P(ρ) of the EOS is updated in the same pass.
-use rayon::prelude::*;
-
-use crate::boundary::dynamic::clamp_density;
+use super::Update;
 use crate::eos::Eos;
 use crate::forces::Rates;
 use crate::neighbours::Periodic;
-use crate::state::{ParticleKind, Particles};
+use crate::state::Particles;
 use crate::Real;
 
 /// State at the start of the step, kept for the corrector.
@@ -46,41 +44,14 @@ pub fn advance(
     eos: &Eos,
     periodic: Periodic,
 ) {
-    let rho0 = eos.rho0;
-    let chunk = crate::neighbours::CHUNK;
-    let Particles {
-        x,
-        y,
-        u,
-        v,
-        rho,
-        p: pressure,
-        kind,
-        ..
-    } = p;
-    x.par_chunks_mut(chunk)
-        .zip(y.par_chunks_mut(chunk))
-        .zip(u.par_chunks_mut(chunk))
-        .zip(v.par_chunks_mut(chunk))
-        .zip(rho.par_chunks_mut(chunk))
-        .zip(pressure.par_chunks_mut(chunk))
-        .enumerate()
-        .for_each(|(ci, (((((x, y), u), v), rho), pressure))| {
-            let base = ci * chunk;
-            for k in 0..x.len() {
-                let i = base + k;
-                let r = &rates[i];
-                let rho_new = saved.rho[i] + theta * r.drho;
-                if kind[i] == ParticleKind::Fluid {
-                    x[k] = periodic.wrap(saved.x[i] + theta * r.vx);
-                    y[k] = saved.y[i] + theta * r.vy;
-                    u[k] = saved.u[i] + theta * r.ax;
-                    v[k] = saved.v[i] + theta * r.ay;
-                    rho[k] = rho_new;
-                } else {
-                    rho[k] = clamp_density(rho_new, rho0);
-                }
-                pressure[k] = eos.pressure(rho[k]);
-            }
-        });
+    super::update_each(p, eos, periodic, |i, _| {
+        let r = &rates[i];
+        Update {
+            x: saved.x[i] + theta * r.vx,
+            y: saved.y[i] + theta * r.vy,
+            u: saved.u[i] + theta * r.ax,
+            v: saved.v[i] + theta * r.ay,
+            rho: saved.rho[i] + theta * r.drho,
+        }
+    });
 }
