@@ -35,6 +35,8 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "repeats": repeats,
         "precision": case["numerics.precision"],
         "integrator": case["numerics.integrator"],
+        "density_diffusion": case["numerics.density_diffusion"],
+        "sound_speed_ms": case["fluid.sound_speed"],
         "cpu": cpu_model(),
         "cpu_count": os.cpu_count(),
         "particle_steps_per_s": {},

@@ -85,6 +85,8 @@ FIELDS: tuple[Field, ...] = (
     F("numerics.artificial_alpha", "float", 0.1, "-", "Artificial viscosity α (with numerics.viscosity = \"artificial\").", low=0.0, high=10.0),
     F("numerics.density_filter", "choice", "mls", "", "Density re-initialisation filter.", choices=("mls", "shepard", "none")),
     F("numerics.filter_interval", "int", 30, "steps", "Steps between density filter applications.", low=1, high=1_000_000),
+    F("numerics.density_diffusion", "choice", "none", "", "Density diffusion in the continuity equation, between fluid particles: none (SPHysics, the paper), molteni (Molteni & Colagrossi 2009 δ-SPH: δ h c₀ ∇²ρ), or fourtakas (Fourtakas et al. 2019: the same less the hydrostatic density difference, so still water is not diffused). Usually with numerics.density_filter = \"none\" (docs/numerics.md).", choices=("none", "molteni", "fourtakas")),
+    F("numerics.diffusion_delta", "float", 0.1, "-", "δ of the density diffusion (Molteni & Colagrossi; DualSPHysics: 0.1).", low=0.0, high=1.0),
     F("numerics.wall_layers", "int", 2, "-", "Layers of dynamic boundary particles, Δx/2 apart, staggered (SPHysics: 2).", low=1, high=12),
     F("numerics.neighbour_skin", "float", 0.05, "-", "Verlet-list skin as a fraction of the support 2h.", low=0.0, high=1.0),
     F("numerics.dt_min", "float", 1.0e-9, "s", "A time step below this is reported as a blow-up.", low=0.0, low_open=True, high=1.0),

@@ -59,8 +59,14 @@ def test_incline_matches_the_laminar_profile(integrator="predictor-corrector"):
 
 
 @INTEGRATORS
-def test_still_water_is_hydrostatic(integrator):
-    case = preset("still-water", integrator)
+@pytest.mark.parametrize("diffusion", ["none", "fourtakas"])
+def test_still_water_is_hydrostatic(integrator, diffusion):
+    # "fourtakas": density diffusion in place of the MLS filter (numerics.md); its
+    # hydrostatic correction must leave the column as it is.
+    overrides = {"numerics.density_diffusion": diffusion}
+    if diffusion != "none":
+        overrides["numerics.density_filter"] = "none"
+    case = preset("still-water", integrator).with_overrides(overrides)
     sim = Simulation(case)
     n0 = sim.n_fluid
     H = 0.05

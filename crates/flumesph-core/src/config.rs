@@ -67,6 +67,19 @@ pub enum IntegratorKind {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+pub enum DiffusionKind {
+    /// No density diffusion (SPHysics; the paper).
+    #[default]
+    None,
+    /// Molteni & Colagrossi (2009) δ-SPH: δ h c₀ times an SPH Laplacian of ρ.
+    Molteni,
+    /// Fourtakas et al. (2019): the same with the hydrostatic part of the density difference
+    /// removed, so a hydrostatic column is not diffused.
+    Fourtakas,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Precision {
     /// Everything in f64 (the paper's and SPHysics' double precision).
     #[default]
@@ -121,6 +134,10 @@ fn default_verlet_interval() -> u32 {
     50
 }
 
+fn default_diffusion_delta() -> Real {
+    0.1
+}
+
 fn default_true() -> bool {
     true
 }
@@ -173,6 +190,12 @@ pub struct SolverConfig {
     pub density_filter: FilterKind,
     /// Steps between density filter applications.
     pub filter_interval: u32,
+    /// Density diffusion term in the continuity equation.
+    #[serde(default)]
+    pub density_diffusion: DiffusionKind,
+    /// Its coefficient δ (DualSPHysics and Fourtakas et al. 2019: 0.1).
+    #[serde(default = "default_diffusion_delta")]
+    pub diffusion_delta: Real,
     pub integrator: IntegratorKind,
     /// Verlet: steps between corrective (Euler) steps that re-couple φⁿ and φ^{n−1}
     /// (SPHysics: 50).
@@ -233,6 +256,8 @@ impl SolverConfig {
             xsph_epsilon: 0.0,
             density_filter: FilterKind::None,
             filter_interval: 30,
+            density_diffusion: DiffusionKind::None,
+            diffusion_delta: 0.1,
             integrator: IntegratorKind::PredictorCorrector,
             verlet_interval: 50,
             cfl: 0.15,
@@ -287,6 +312,12 @@ impl SolverConfig {
             return Err(CoreError::config(
                 "numerics.filter_interval",
                 "must be ≥ 1 step",
+            ));
+        }
+        if !(self.diffusion_delta.is_finite() && self.diffusion_delta >= 0.0) {
+            return Err(CoreError::config(
+                "numerics.diffusion_delta",
+                format!("must be a number ≥ 0, got {}", self.diffusion_delta),
             ));
         }
         if self.verlet_interval == 0 {

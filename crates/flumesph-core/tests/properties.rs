@@ -1,7 +1,7 @@
 //! Properties of the assembled solver: zero force on a uniform lattice, momentum
 //! conservation, exact mass conservation, thread-count independence, and the optimised
 //! neighbour-list evaluation against an O(N²) reference.
-use flumesph_core::config::{FilterKind, IntegratorKind, KernelKind, TurbulenceKind, ViscosityKind};
+use flumesph_core::config::{DiffusionKind, FilterKind, IntegratorKind, KernelKind, TurbulenceKind, ViscosityKind};
 use flumesph_core::forces::{self, PairParams};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
@@ -49,6 +49,7 @@ fn config_all_terms(dx: Real, kernel: KernelKind) -> SolverConfig {
     c.smagorinsky_cs = 2.0;
     c.xsph_epsilon = 0.0;
     c.density_band = 0.5;
+    c.density_diffusion = DiffusionKind::Fourtakas;
     c.threads = 1;
     c
 }

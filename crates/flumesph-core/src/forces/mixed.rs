@@ -10,13 +10,14 @@
 //! applied to the particle near the end of the period first: by Sterbenz's lemma hi_a −
 //! hi_b is exact for nearby particles, so r_ab carries about 1e-9 m of error in a 0.2 m
 //! flume, where f32(x) alone would carry 1.5e-8 m (1e-5 of Δx = 1.5 mm). P/ρ², τ/ρ², m/ρ
-//! are computed in f64 and rounded once. Sums are per-lane f32 over at most a few tens of
+//! are computed in f64 and rounded once. The density is stored as ρ − ρ₀, so the density
+//! diffusion's differences ρ_a − ρ_b keep f32's relative precision (ρ itself would lose
+//! about 6e-5 kg/m³ to rounding, 1e-2 of a typical difference). Sums are per-lane f32 over at most a few tens of
 //! terms, summed in f64; the centre particle's own velocity (dr/dt) and position (drag)
 //! stay f64. Everything outside the pair loop (state, EOS, integration, filters) is f64.
 use super::{geometry, pick_terms, terms, Acc, Block, Centre, FluidFn, Geometry, PairData, PairParams, Rates};
-use crate::config::KernelKind;
 use crate::eos::Eos;
-use crate::kernel::{CubicSplineShape, Shape, WendlandC2Shape};
+use crate::kernel::Shape;
 use crate::state::{ParticleKind, Particles};
 use crate::{tensile, Real};
 use rayon::prelude::*;
@@ -44,7 +45,7 @@ const L: usize = 8;
 /// Blocks whose kernel geometry is computed in one pass before their pair terms.
 const G: usize = 4;
 
-/// One particle's neighbour-side data in f32: x hi/lo, y hi/lo, u, v, ρ, m, P/ρ², m/ρ,
+/// One particle's neighbour-side data in f32: x hi/lo, y hi/lo, u, v, ρ − ρ₀, m, P/ρ², m/ρ,
 /// τxx/ρ², τxy/ρ², τyy/ρ², is-fluid, c, R (tensile).
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(64))]
@@ -84,7 +85,7 @@ pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData) {
             yl,
             particles.u[i] as f32,
             particles.v[i] as f32,
-            rho as f32,
+            (rho - eos.rho0) as f32,
             particles.mass[i] as f32,
             p_rho2 as f32,
             (particles.mass[i] / rho) as f32,
@@ -156,7 +157,7 @@ fn columns(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
 
 /// The f32 blocked pair loop of fluid particle a.
 #[inline(always)]
-fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     p: &PairParams,
     data: &MixedData,
     a: usize,
@@ -164,7 +165,9 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
 ) -> Rates {
     let recs = &data.recs;
     let af = &recs[a].f;
-    let centre = Centre::new(p, af[U], af[V], af[RHO], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]]);
+    let rho0 = p.rho0 as f32;
+    let mut centre = Centre::new(p, af[U], af[V], rho0 + af[RHO], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]]);
+    centre.rho_dev = af[RHO];
     let mut acc = Acc::<f32, L>::new();
     // The period as hi + lo, and half of it for the minimum-image test.
     let (lh, ll, half) = match p.periodic.length {
@@ -196,7 +199,8 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             dy: std::array::from_fn(|k| (ayh - col[YH][k]) + (ayl - col[YL][k])),
             u: col[U],
             v: col[V],
-            rho: col[RHO],
+            rho: std::array::from_fn(|k| rho0 + col[RHO][k]),
+            rho_dev: col[RHO],
             mass: col[MASS],
             p_rho2: col[PRHO2],
             vol: col[VOL],
@@ -221,7 +225,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
         for slot in &blocks[..nblocks] {
             // SAFETY: the first `nblocks` slots were written in the loop above.
             let (blk, geo) = unsafe { slot.assume_init_ref() };
-            terms::<f32, L, TENSILE, ARTIFICIAL, LAMINAR, SPS>(&centre, blk, geo, &mut acc);
+            terms::<f32, L, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(&centre, blk, geo, &mut acc);
         }
     }
     let e = &data.exact[a];

@@ -6,7 +6,7 @@
 //!           + Lo & Shao laminar term | − Σ_b m_b Π_ab ∇_a W_ab             viscosity
 //!           + Σ_b m_b (τ_b/ρ_b² + τ_a/ρ_a²) · ∇_a W_ab                      SPS stress
 //!           + g + f_body + f_drag
-//! dρ_a/dt = Σ_b m_b v_ab · ∇_a W_ab
+//! dρ_a/dt = Σ_b m_b v_ab · ∇_a W_ab [+ δ-SPH density diffusion, see `PairParams::diffusion`]
 //! Also per particle: the velocity gradient (for the next SPS stress), ∇·r (free surface),
 //! and max_b |h v_ab·r_ab/(r²+η²)| (time step).
 //!
@@ -17,9 +17,9 @@ pub mod mixed;
 
 use rayon::prelude::*;
 
-use crate::config::{KernelKind, SolverConfig, TurbulenceKind, ViscosityKind};
+use crate::config::{DiffusionKind, SolverConfig, TurbulenceKind, ViscosityKind};
 use crate::eos::Eos;
-use crate::kernel::{CubicSplineShape, Kernel, Shape, WendlandC2Shape};
+use crate::kernel::{Kernel, Shape};
 use crate::lane::Lane;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
@@ -118,6 +118,17 @@ pub struct PairParams {
     pub gravity: [Real; 2],
     pub body_force: [Real; 2],
     pub drag: Option<DragParams>,
+    /// Reference density ρ₀ (the mixed loop stores ρ − ρ₀).
+    pub rho0: Real,
+    /// Density diffusion between fluid particles (Molteni & Colagrossi 2009; Fourtakas et
+    /// al. 2019): dρ_a/dt += D Σ_b V_b [(ρ_a − ρ_b) − H y_ab] (r_ab·∇_a W_ab)/(r²+η²), with
+    /// D = 2δ h c₀ (0: off) and H = `diffusion_hyd`. The sum is 2 Σ_b V_b φ_ab F (the SPH
+    /// Laplacian of φ), so D/2 · ∇²ρ: a diffusion of ρ with diffusivity δ h c₀.
+    pub diffusion: Real,
+    /// Fourtakas: H = ρ₀ g_y / c₀², the hydrostatic density difference per metre of height
+    /// (the linearised EOS; the gravity component along y only: in the periodic flume the
+    /// streamwise component drives the flow without a pressure gradient). Molteni: 0.
+    pub diffusion_hyd: Real,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -164,6 +175,15 @@ impl PairParams {
             gravity: config.gravity,
             body_force: config.body_force,
             drag,
+            rho0: config.rho0,
+            diffusion: match config.density_diffusion {
+                DiffusionKind::None => 0.0,
+                _ => 2.0 * config.diffusion_delta * config.h * config.c0,
+            },
+            diffusion_hyd: match config.density_diffusion {
+                DiffusionKind::Fourtakas => config.rho0 * config.gravity[1] / (config.c0 * config.c0),
+                _ => 0.0,
+            },
         }
     }
 }
@@ -184,38 +204,35 @@ pub trait PairData: Sync {
 /// kernel and set of active terms.
 pub type FluidFn<D> = fn(&PairParams, &D, usize, &[u32]) -> Rates;
 
-/// Expands to the monomorphised `$f::<$k, TENSILE, ARTIFICIAL, LAMINAR, SPS>` for the
-/// configured terms and kernel of `$p`.
+/// Expands to the monomorphised `$f::<$k, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>` for
+/// the configured terms and kernel of `$p`.
 macro_rules! pick_terms {
     ($f:ident, $p:expr) => {{
         macro_rules! by_terms {
             ($k:ty) => {
-                match ($p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps) {
-                    (false, false, false, false) => $f::<$k, false, false, false, false>,
-                    (false, false, false, true) => $f::<$k, false, false, false, true>,
-                    (false, false, true, false) => $f::<$k, false, false, true, false>,
-                    (false, false, true, true) => $f::<$k, false, false, true, true>,
-                    (false, true, false, false) => $f::<$k, false, true, false, false>,
-                    (false, true, false, true) => $f::<$k, false, true, false, true>,
-                    (false, true, true, false) => $f::<$k, false, true, true, false>,
-                    (false, true, true, true) => $f::<$k, false, true, true, true>,
-                    (true, false, false, false) => $f::<$k, true, false, false, false>,
-                    (true, false, false, true) => $f::<$k, true, false, false, true>,
-                    (true, false, true, false) => $f::<$k, true, false, true, false>,
-                    (true, false, true, true) => $f::<$k, true, false, true, true>,
-                    (true, true, false, false) => $f::<$k, true, true, false, false>,
-                    (true, true, false, true) => $f::<$k, true, true, false, true>,
-                    (true, true, true, false) => $f::<$k, true, true, true, false>,
-                    (true, true, true, true) => $f::<$k, true, true, true, true>,
-                }
+                $crate::forces::pick_consts!($f, $k; ; $p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps, $p.diffusion > 0.0)
             };
         }
         match $p.kernel.kind {
-            KernelKind::CubicSpline => by_terms!(CubicSplineShape),
-            KernelKind::WendlandC2 => by_terms!(WendlandC2Shape),
+            $crate::config::KernelKind::CubicSpline => by_terms!($crate::kernel::CubicSplineShape),
+            $crate::config::KernelKind::WendlandC2 => by_terms!($crate::kernel::WendlandC2Shape),
         }
     }};
 }
+
+/// `pick_terms`' selection, one condition at a time: `pick_consts!(f, kernel; consts chosen
+/// so far; conditions left)` branches on the first condition left.
+macro_rules! pick_consts {
+    ($f:ident, $k:ty; $($done:expr),*; ) => { $f::<$k, $($done),*> as _ };
+    ($f:ident, $k:ty; $($done:expr),*; $c:expr $(, $rest:expr)*) => {
+        if $c {
+            $crate::forces::pick_consts!($f, $k; $($done,)* true; $($rest),*)
+        } else {
+            $crate::forces::pick_consts!($f, $k; $($done,)* false; $($rest),*)
+        }
+    };
+}
+pub(crate) use pick_consts;
 pub(crate) use pick_terms;
 
 impl PairData for [NeighbourData] {
@@ -327,7 +344,7 @@ fn wall_particle(p: &PairParams, a: &NeighbourData, nbrs: &[u32], data: &[Neighb
 }
 
 #[inline(always)]
-fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     p: &PairParams,
     data: &[NeighbourData],
     a: usize,
@@ -362,6 +379,10 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
         let inv_r2eta = 1.0 / (r2 + p.eta2);
 
         drho += nb.mass * (du * fdx + dv * fdy);
+        if DIFFUSION && nb.is_fluid > 0.0 {
+            let phi = (a.rho - nb.rho) - p.diffusion_hyd * dy;
+            drho += p.diffusion * nb.vol * phi * r2 * f * inv_r2eta;
+        }
 
         let mut pterm = a.p_rho2 + nb.p_rho2;
         if TENSILE {
@@ -430,6 +451,8 @@ pub(crate) struct Block<F: Lane, const L: usize> {
     pub u: [F; L],
     pub v: [F; L],
     pub rho: [F; L],
+    /// ρ_b − ρ₀ (the density diffusion's differences without the rounding of ρ).
+    pub rho_dev: [F; L],
     pub mass: [F; L],
     pub p_rho2: [F; L],
     pub vol: [F; L],
@@ -446,6 +469,8 @@ pub(crate) struct Centre<F: Lane> {
     pub u: F,
     pub v: F,
     pub rho: F,
+    /// ρ_a − ρ₀ (set by the caller; zero from `new`).
+    pub rho_dev: F,
     pub p_rho2: F,
     pub tensile: F,
     pub c: F,
@@ -462,6 +487,8 @@ pub(crate) struct Centre<F: Lane> {
     alpha_av: F,
     eps: F,
     lam: F,
+    diff: F,
+    hyd: F,
     xsph: bool,
 }
 
@@ -475,6 +502,7 @@ impl<F: Lane> Centre<F> {
             u,
             v,
             rho,
+            rho_dev: F::ZERO,
             p_rho2,
             tensile,
             c,
@@ -491,6 +519,8 @@ impl<F: Lane> Centre<F> {
             alpha_av: k(p.artificial_alpha),
             eps: k(p.xsph_epsilon),
             lam: k(4.0 * p.nu0),
+            diff: k(p.diffusion),
+            hyd: k(p.diffusion_hyd),
             xsph: p.xsph_epsilon > 0.0,
         }
     }
@@ -560,7 +590,7 @@ fn lane_geometry<F: Lane, K: Shape>(a: &Centre<F>, dx: F, dy: F, rho_b: F) -> [F
 /// `fluid_particle_scalar` (the summation order differs, so results agree with it to
 /// rounding, and are still independent of the thread count).
 #[inline(always)]
-fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     a: &Centre<F>,
     blk: &Block<F, L>,
     k: usize,
@@ -577,6 +607,10 @@ fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bo
     let fdy = f * dy;
 
     acc.drho[k] = mass.mul_add(du.mul_add(fdx, dv * fdy), acc.drho[k]);
+    if DIFFUSION {
+        let phi = (a.rho_dev - blk.rho_dev[k]) - a.hyd * dy;
+        acc.drho[k] = (a.diff * blk.vol[k] * blk.fluid[k] * phi).mul_add(r2 * f * inv_r2eta, acc.drho[k]);
+    }
 
     let mut pterm = a.p_rho2 + blk.p_rho2[k];
     if TENSILE {
@@ -643,7 +677,7 @@ pub(crate) fn geometry<F: Lane, K: Shape, const L: usize>(a: &Centre<F>, blk: &B
 
 /// The pair terms of one block whose geometry is known.
 #[inline(always)]
-pub(crate) fn terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+pub(crate) fn terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     a: &Centre<F>,
     blk: &Block<F, L>,
     geo: &Geometry<F, L>,
@@ -651,7 +685,7 @@ pub(crate) fn terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICI
 ) {
     for k in 0..L {
         let lane = std::array::from_fn(|m| geo.g[m][k]);
-        lane_terms::<F, L, TENSILE, ARTIFICIAL, LAMINAR, SPS>(a, blk, k, lane, acc);
+        lane_terms::<F, L, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(a, blk, k, lane, acc);
     }
 }
 
@@ -686,7 +720,7 @@ struct Block64 {
 /// order differs, so results agree with it to rounding, and are still independent of the
 /// thread count).
 #[inline(always)]
-fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool>(
+fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     p: &PairParams,
     data: &[NeighbourData],
     a: usize,
@@ -722,7 +756,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             txx: if SPS { std::array::from_fn(|k| nb[k].txx) } else { z },
             txy: if SPS { std::array::from_fn(|k| nb[k].txy) } else { z },
             tyy: if SPS { std::array::from_fn(|k| nb[k].tyy) } else { z },
-            fluid: if xsph { std::array::from_fn(|k| nb[k].is_fluid) } else { z },
+            fluid: if xsph || DIFFUSION { std::array::from_fn(|k| nb[k].is_fluid) } else { z },
         };
         for k in 0..LANES {
             let d0 = a.x - blk.x[k];
@@ -752,6 +786,10 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             let fdy = f * dy;
 
             drho[k] = mass.mul_add(du.mul_add(fdx, dv * fdy), drho[k]);
+            if DIFFUSION {
+                let phi = (a.rho - blk.rho[k]) - p.diffusion_hyd * dy;
+                drho[k] = (p.diffusion * blk.vol[k] * blk.fluid[k] * phi).mul_add(r2 * f * inv_r2eta, drho[k]);
+            }
 
             let mut pterm = a.p_rho2 + blk.p_rho2[k];
             if TENSILE {
