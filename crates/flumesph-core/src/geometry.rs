@@ -97,6 +97,25 @@ pub struct Layout {
     pub surface: Real,
 }
 
+/// One row of `nx` wall particles at height y (wall layer k: odd layers staggered by Δx/2).
+fn wall_row(p: &mut Particles, nx: usize, dx: Real, k: usize, y: Real, rho: Real, mass: Real) {
+    let off = if k % 2 == 1 { 0.5 * dx } else { 0.0 };
+    for i in 0..nx {
+        p.push(i as Real * dx + off, y, 0.0, 0.0, rho, mass, ParticleKind::Wall);
+    }
+}
+
+/// `ny` rows of `nx` fluid particles at the cell centres, density ρ(y), velocity `initial`.
+fn fluid_rows(p: &mut Particles, nx: usize, ny: usize, dx: Real, rho_at: impl Fn(Real) -> Real, initial: &InitialVelocity) {
+    for j in 0..ny {
+        let y = (j as Real + 0.5) * dx;
+        let rho = rho_at(y);
+        for i in 0..nx {
+            p.push((i as Real + 0.5) * dx, y, initial.at(y), 0.0, rho, rho * dx * dx, ParticleKind::Fluid);
+        }
+    }
+}
+
 /// Builds the particles of `spec` with spacing `dx` and `wall_layers` wall layers.
 pub fn build(
     spec: &GeometrySpec,
@@ -120,35 +139,9 @@ pub fn build(
             let depth = &(ny as Real * dx);
             for k in 0..wall_layers {
                 let y = -(k as Real) * 0.5 * dx;
-                let off = if k % 2 == 1 { 0.5 * dx } else { 0.0 };
-                for i in 0..nx {
-                    let rho = hydro(*depth, y);
-                    p.push(
-                        i as Real * dx + off,
-                        y,
-                        0.0,
-                        0.0,
-                        rho.max(rho0),
-                        wall_mass,
-                        ParticleKind::Wall,
-                    );
-                }
+                wall_row(&mut p, nx, dx, k, y, hydro(*depth, y).max(rho0), wall_mass);
             }
-            for j in 0..ny {
-                let y = (j as Real + 0.5) * dx;
-                let rho = hydro(*depth, y);
-                for i in 0..nx {
-                    p.push(
-                        (i as Real + 0.5) * dx,
-                        y,
-                        initial.at(y),
-                        0.0,
-                        rho,
-                        rho * dx * dx,
-                        ParticleKind::Fluid,
-                    );
-                }
-            }
+            fluid_rows(&mut p, nx, ny, dx, |y| hydro(*depth, y), initial);
             Ok(Layout {
                 particles: p,
                 periodic_length: Some(nx as Real * dx),
@@ -160,40 +153,11 @@ pub fn build(
             let ny = cells("domain.height", *height, dx)?;
             let height = &(ny as Real * dx);
             for k in 0..wall_layers {
-                let off = if k % 2 == 1 { 0.5 * dx } else { 0.0 };
-                for (y, surface) in [
-                    (-(k as Real) * 0.5 * dx, *height),
-                    (*height + k as Real * 0.5 * dx, *height),
-                ] {
-                    for i in 0..nx {
-                        let rho = hydro(surface, y).max(rho0);
-                        p.push(
-                            i as Real * dx + off,
-                            y,
-                            0.0,
-                            0.0,
-                            rho,
-                            wall_mass,
-                            ParticleKind::Wall,
-                        );
-                    }
+                for y in [-(k as Real) * 0.5 * dx, *height + k as Real * 0.5 * dx] {
+                    wall_row(&mut p, nx, dx, k, y, hydro(*height, y).max(rho0), wall_mass);
                 }
             }
-            for j in 0..ny {
-                let y = (j as Real + 0.5) * dx;
-                let rho = hydro(*height, y);
-                for i in 0..nx {
-                    p.push(
-                        (i as Real + 0.5) * dx,
-                        y,
-                        initial.at(y),
-                        0.0,
-                        rho,
-                        rho * dx * dx,
-                        ParticleKind::Fluid,
-                    );
-                }
-            }
+            fluid_rows(&mut p, nx, ny, dx, |y| hydro(*height, y), initial);
             Ok(Layout {
                 particles: p,
                 periodic_length: Some(nx as Real * dx),
