@@ -56,6 +56,27 @@ def test_fast_levers_follow_the_paper_settings(levers):
     assert abs(u1 / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
 
 
+def test_density_diffusion_follows_the_paper_settings():
+    """Fourtakas density diffusion in place of the MLS filter (with Verlet) against the
+    paper's settings on the same start. Not the same arithmetic, so not the same digits:
+    measured after these steps U −0.039 % and the surface +11.5 µm (without the MLS filter
+    and without diffusion: −0.039 %, +14.8 µm; the filter, not the diffusion, makes most of
+    the difference this early, because the diffusion skips the particles next to the bed).
+    Asserted: U within 0.1 % and the surface within 30 µm (0.01 Δx), and the run holds the
+    column velocity."""
+    case = coarse_condition_1()
+    fast = {"numerics.density_diffusion": "fourtakas", "numerics.density_filter": "none", "numerics.integrator": "verlet"}
+    out = {}
+    for name, ov in (("paper", {}), ("fast", fast)):
+        sim = Simulation(case.with_overrides(ov))
+        sim._solver.step(STEPS)
+        out[name] = sim.statistics.measure(sim.particles())
+    (u0, s0), (u1, s1) = out["paper"], out["fast"]
+    assert u1 == pytest.approx(u0, rel=1e-3)
+    assert abs(s1 - s0) < 3e-5
+    assert abs(u1 / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
+
+
 def test_bed_drag_slows_the_flow():
     """Same start, same steps, with and without the sphere drag: the drag must take
     momentum out (deterministic runs, so the difference is the drag alone). Measured
