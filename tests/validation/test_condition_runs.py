@@ -59,11 +59,11 @@ def test_fast_levers_follow_the_paper_settings(levers):
 def test_density_diffusion_follows_the_paper_settings():
     """Fourtakas density diffusion in place of the MLS filter (with Verlet) against the
     paper's settings on the same start. Not the same arithmetic, so not the same digits:
-    measured after these steps U −0.039 % and the surface +11.5 µm (without the MLS filter
-    and without diffusion: −0.039 %, +14.8 µm; the filter, not the diffusion, makes most of
-    the difference this early, because the diffusion skips the particles next to the bed).
-    Asserted: U within 0.1 % and the surface within 30 µm (0.01 Δx), and the run holds the
-    column velocity."""
+    measured after these steps U +0.028 % and the surface +2.1 µm (Molteni's form: +0.027 %,
+    +3.6 µm; no filter and no diffusion: −0.039 %, +14.8 µm). Asserted: U within 0.1 % and
+    the surface within 5 µm (so a run whose diffusion did nothing fails), and the run holds
+    the column velocity. Long runs of this profile are not stable over the DBC bed
+    (docs/numerics.md): this checks the term, not a recommended setting."""
     case = coarse_condition_1()
     fast = {"numerics.density_diffusion": "fourtakas", "numerics.density_filter": "none", "numerics.integrator": "verlet"}
     out = {}
@@ -73,7 +73,7 @@ def test_density_diffusion_follows_the_paper_settings():
         out[name] = sim.statistics.measure(sim.particles())
     (u0, s0), (u1, s1) = out["paper"], out["fast"]
     assert u1 == pytest.approx(u0, rel=1e-3)
-    assert abs(s1 - s0) < 3e-5
+    assert abs(s1 - s0) < 5e-6
     assert abs(u1 / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
 
 

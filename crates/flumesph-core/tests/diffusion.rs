@@ -112,32 +112,3 @@ fn fourtakas_leaves_a_hydrostatic_column_alone() {
     assert!(fourtakas < 1e-8 * molteni, "{fourtakas} vs {molteni}");
 }
 
-#[test]
-fn no_diffusion_for_fluid_particles_next_to_a_wall() {
-    // DualSPHysics' rule with dynamic boundaries: a fluid particle with a wall particle inside
-    // its support gets no diffusion (its extra compression holds it off the wall); the
-    // others do. A random density field over a row of wall particles at y = 0.
-    let dx = 1.0e-3;
-    let mut p = lattice(20, 12, dx, |x, y| 1000.0 + 2.0 * ((x * 1234.5).sin() + (y * 987.6).cos()));
-    for i in 0..20 {
-        p.push(i as Real * dx, 0.0, 0.0, 0.0, 1000.0, 500.0 * dx * dx, ParticleKind::Wall);
-    }
-    let c = config(dx, DiffusionKind::Molteni, [0.0, 0.0]);
-    let support = 2.0 * c.h;
-    let with = drho(c, &p);
-    let without = drho(config(dx, DiffusionKind::None, [0.0, 0.0]), &p);
-    let (mut near, mut far) = (0, 0);
-    for k in 0..p.len() {
-        if p.kind[k] != ParticleKind::Fluid {
-            assert_eq!(with[k], without[k], "wall particles get no diffusion");
-            continue;
-        }
-        if p.y[k] < support {
-            assert_eq!(with[k], without[k], "particle at y = {} next to the wall", p.y[k]);
-            near += 1;
-        } else if (with[k] - without[k]).abs() > 0.0 {
-            far += 1;
-        }
-    }
-    assert!(near >= 40 && far >= 100, "near {near}, far with diffusion {far}");
-}

@@ -358,7 +358,6 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
     let mut div_r = 0.0;
     let mut mu_max: Real = 0.0;
     let lam = 4.0 * p.nu0;
-    let (mut diffusion, mut near_wall) = (0.0, false);
     for &b in nbrs {
         let nb = &data[b as usize];
         let dx = p.periodic.dx(a.x, nb.x);
@@ -380,13 +379,9 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
         let inv_r2eta = 1.0 / (r2 + p.eta2);
 
         drho += nb.mass * (du * fdx + dv * fdy);
-        if DIFFUSION {
-            if nb.is_fluid > 0.0 {
-                let phi = (a.rho - nb.rho) - p.diffusion_hyd * dy;
-                diffusion += p.diffusion * nb.vol * phi * r2 * f * inv_r2eta;
-            } else {
-                near_wall = true;
-            }
+        if DIFFUSION && nb.is_fluid > 0.0 {
+            let phi = (a.rho - nb.rho) - p.diffusion_hyd * dy;
+            drho += p.diffusion * nb.vol * phi * r2 * f * inv_r2eta;
         }
 
         let mut pterm = a.p_rho2 + nb.p_rho2;
@@ -433,9 +428,6 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
             xs_u -= wx * du;
             xs_v -= wx * dv;
         }
-    }
-    if !near_wall {
-        drho += diffusion;
     }
     ax += p.gravity[0] + p.body_force[0];
     ay += p.gravity[1] + p.body_force[1];
@@ -545,15 +537,12 @@ pub(crate) struct Acc<F: Lane, const L: usize> {
     mu_max: [F; L],
     xs_u: [F; L],
     xs_v: [F; L],
-    /// Density diffusion, and 1 in a lane that met a wall particle inside the support.
-    diff: [F; L],
-    wall: [F; L],
 }
 
 impl<F: Lane, const L: usize> Acc<F, L> {
     pub fn new() -> Self {
         let z = [F::ZERO; L];
-        Acc { ax: z, ay: z, drho: z, g: [z; 4], div_r: z, mu_max: z, xs_u: z, xs_v: z, diff: z, wall: z }
+        Acc { ax: z, ay: z, drho: z, g: [z; 4], div_r: z, mu_max: z, xs_u: z, xs_v: z }
     }
 
     /// The lanes summed (in f64) into the rates of particle a at (y_a, u_a, v_a).
@@ -563,7 +552,7 @@ impl<F: Lane, const L: usize> Acc<F, L> {
         let mut out = Rates {
             ax: sum(&self.ax) + p.gravity[0] + p.body_force[0],
             ay: sum(&self.ay) + p.gravity[1] + p.body_force[1],
-            drho: sum(&self.drho) + diffusion_unless_near_wall(sum(&self.diff), self.wall.iter().any(|w| w.to_f64() > 0.0)),
+            drho: sum(&self.drho),
             vx: ua + sum(&self.xs_u),
             vy: va + sum(&self.xs_v),
             grad: [sum(&self.g[0]), sum(&self.g[1]), sum(&self.g[2]), sum(&self.g[3])],
@@ -620,9 +609,7 @@ fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bo
     acc.drho[k] = mass.mul_add(du.mul_add(fdx, dv * fdy), acc.drho[k]);
     if DIFFUSION {
         let phi = (a.rho_dev - blk.rho_dev[k]) - a.hyd * dy;
-        acc.diff[k] = (a.diff * blk.vol[k] * blk.fluid[k] * phi).mul_add(r2 * f * inv_r2eta, acc.diff[k]);
-        let wall = if inside { F::of(1.0) - blk.fluid[k] } else { F::ZERO };
-        acc.wall[k] = acc.wall[k].max(wall);
+        acc.drho[k] = (a.diff * blk.vol[k] * blk.fluid[k] * phi).mul_add(r2 * f * inv_r2eta, acc.drho[k]);
     }
 
     let mut pterm = a.p_rho2 + blk.p_rho2[k];
@@ -747,7 +734,6 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let (mut g0, mut g1, mut g2, mut g3) = (z, z, z, z);
     let (mut div_r, mut mu_max) = (z, z);
     let (mut xs_u, mut xs_v) = (z, z);
-    let (mut diff, mut wall) = (z, z);
     let xsph = p.xsph_epsilon > 0.0;
     let (period, half_period) = match p.periodic.length {
         Some(l) => (l, 0.5 * l),
@@ -802,8 +788,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             drho[k] = mass.mul_add(du.mul_add(fdx, dv * fdy), drho[k]);
             if DIFFUSION {
                 let phi = (a.rho - blk.rho[k]) - p.diffusion_hyd * dy;
-                diff[k] = (p.diffusion * blk.vol[k] * blk.fluid[k] * phi).mul_add(r2 * f * inv_r2eta, diff[k]);
-                wall[k] = wall[k].max(if inside { 1.0 - blk.fluid[k] } else { 0.0 });
+                drho[k] = (p.diffusion * blk.vol[k] * blk.fluid[k] * phi).mul_add(r2 * f * inv_r2eta, drho[k]);
             }
 
             let mut pterm = a.p_rho2 + blk.p_rho2[k];
@@ -853,7 +838,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let mut out = Rates {
         ax: sum(ax) + p.gravity[0] + p.body_force[0],
         ay: sum(ay) + p.gravity[1] + p.body_force[1],
-        drho: sum(drho) + diffusion_unless_near_wall(sum(diff), wall.iter().any(|&w| w > 0.0)),
+        drho: sum(drho),
         vx: a.u + sum(xs_u),
         vy: a.v + sum(xs_v),
         grad: [sum(g0), sum(g1), sum(g2), sum(g3)],
@@ -864,19 +849,6 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
         out.ax += bed::drag::acceleration(a.y, a.u, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
     }
     out
-}
-
-/// The density diffusion is applied only to fluid particles with no wall particle inside the
-/// support (DualSPHysics' rule for its DDT with dynamic boundaries): near a DBC wall the
-/// fluid's extra compression is what holds it off the wall, and diffusing it towards the
-/// interior's density let particles through a 2-layer bed (docs/numerics.md).
-#[inline(always)]
-fn diffusion_unless_near_wall(diffusion: Real, near_wall: bool) -> Real {
-    if near_wall {
-        0.0
-    } else {
-        diffusion
-    }
 }
 
 /// Straightforward O(N²) reference of the same sums, for tests of the optimised path.
