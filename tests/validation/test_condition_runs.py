@@ -30,6 +30,22 @@ def test_coarse_condition_1_holds_the_column_velocity():
     assert surface == pytest.approx(case["domain.depth"] - 0.001, abs=0.0015)  # 45 mm laid out at Δx = 3 mm
 
 
+def lever_against_paper(levers, rel_u, abs_surface):
+    """Coarse condition 1 with `levers` against the paper's settings on the same start, both
+    STEPS steps: U within rel_u (relative) and the surface within abs_surface (m) of the
+    paper's run, and the lever's run holding the column velocity."""
+    case = coarse_condition_1()
+    out = {}
+    for name, ov in (("paper", {}), ("lever", levers)):
+        sim = Simulation(case.with_overrides(ov))
+        sim._solver.step(STEPS)
+        out[name] = sim.statistics.measure(sim.particles())
+    (u0, s0), (u1, s1) = out["paper"], out["lever"]
+    assert u1 == pytest.approx(u0, rel=rel_u)
+    assert abs(s1 - s0) < abs_surface
+    assert abs(u1 / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
+
+
 @pytest.mark.parametrize(
     "levers",
     [
@@ -44,16 +60,7 @@ def test_fast_levers_follow_the_paper_settings(levers):
     the same start: over these steps the runs are the same flow (chaos has not yet amplified
     the differences: measured equal to 5-6 digits in U and in the surface). Asserted: U within
     1e-4 relative, surface within 1 µm, and the fast run holds the column velocity."""
-    case = coarse_condition_1()
-    out = {}
-    for name, ov in (("paper", {}), ("fast", levers)):
-        sim = Simulation(case.with_overrides(ov))
-        sim._solver.step(STEPS)
-        out[name] = sim.statistics.measure(sim.particles())
-    (u0, s0), (u1, s1) = out["paper"], out["fast"]
-    assert u1 == pytest.approx(u0, rel=1e-4)
-    assert abs(s1 - s0) < 1e-6
-    assert abs(u1 / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
+    lever_against_paper(levers, rel_u=1e-4, abs_surface=1e-6)
 
 
 def test_density_diffusion_follows_the_paper_settings():
@@ -64,17 +71,8 @@ def test_density_diffusion_follows_the_paper_settings():
     the surface within 5 µm (so a run whose diffusion did nothing fails), and the run holds
     the column velocity. Long runs of this profile are not stable over the DBC bed
     (docs/numerics.md): this checks the term, not a recommended setting."""
-    case = coarse_condition_1()
-    fast = {"numerics.density_diffusion": "fourtakas", "numerics.density_filter": "none", "numerics.integrator": "verlet"}
-    out = {}
-    for name, ov in (("paper", {}), ("fast", fast)):
-        sim = Simulation(case.with_overrides(ov))
-        sim._solver.step(STEPS)
-        out[name] = sim.statistics.measure(sim.particles())
-    (u0, s0), (u1, s1) = out["paper"], out["fast"]
-    assert u1 == pytest.approx(u0, rel=1e-3)
-    assert abs(s1 - s0) < 5e-6
-    assert abs(u1 / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
+    diffusion = {"numerics.density_diffusion": "fourtakas", "numerics.density_filter": "none", "numerics.integrator": "verlet"}
+    lever_against_paper(diffusion, rel_u=1e-3, abs_surface=5e-6)
 
 
 def test_bed_drag_slows_the_flow():
