@@ -166,8 +166,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let recs = &data.recs;
     let af = &recs[a].f;
     let rho0 = p.rho0 as f32;
-    let mut centre = Centre::new(p, af[U], af[V], rho0 + af[RHO], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]]);
-    centre.rho_dev = af[RHO];
+    let centre = Centre::new(p, af[U], af[V], af[RHO], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]]);
     let mut acc = Acc::<f32, L>::new();
     // The period as hi + lo, and half of it for the minimum-image test.
     let (lh, ll, half) = match p.periodic.length {

@@ -469,7 +469,7 @@ pub(crate) struct Centre<F: Lane> {
     pub u: F,
     pub v: F,
     pub rho: F,
-    /// ρ_a − ρ₀ (set by the caller; zero from `new`).
+    /// ρ_a − ρ₀ (the density diffusion's differences without the rounding of ρ).
     pub rho_dev: F,
     pub p_rho2: F,
     pub tensile: F,
@@ -495,14 +495,15 @@ pub(crate) struct Centre<F: Lane> {
 impl<F: Lane> Centre<F> {
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub fn new(p: &PairParams, u: F, v: F, rho: F, p_rho2: F, tensile: F, c: F, tau: [F; 3]) -> Self {
+    /// `rho_dev` is ρ_a − ρ₀; ρ_a itself is ρ₀ + rho_dev in type F.
+    pub fn new(p: &PairParams, u: F, v: F, rho_dev: F, p_rho2: F, tensile: F, c: F, tau: [F; 3]) -> Self {
         let k = F::of;
         let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
         Centre {
             u,
             v,
-            rho,
-            rho_dev: F::ZERO,
+            rho: k(p.rho0) + rho_dev,
+            rho_dev,
             p_rho2,
             tensile,
             c,
