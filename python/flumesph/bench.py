@@ -35,6 +35,7 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "repeats": repeats,
         "precision": case["numerics.precision"],
         "integrator": case["numerics.integrator"],
+        "boundary": case["numerics.boundary"],
         "density_diffusion": case["numerics.density_diffusion"],
         "sound_speed_ms": case["fluid.sound_speed"],
         "cpu": cpu_model(),

@@ -157,3 +157,13 @@ def test_gil_is_released_while_stepping(tiny_flume):
     stop.set()
     th.join()
     assert len(ticks) > 1000
+
+
+def test_mdbc_is_refused_for_a_tank_with_the_field_named():
+    # The modified DBC mirrors wall particles across flat wall lines; a tank's corners are
+    # not covered (numerics.md, "Walls"), so the core refuses it instead of leaking fluid.
+    from flumesph.errors import CaseError
+
+    case = Case.preset("still-water").with_overrides({"numerics.boundary": "mdbc", "numerics.wall_layers": 6})
+    with pytest.raises(CaseError, match="numerics.boundary"):
+        Simulation(case)

@@ -79,6 +79,49 @@ pub enum DiffusionKind {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum BoundaryKind {
+    /// Dynamic boundary particles (Dalrymple & Knio 2001; SPHysics, the paper): the wall
+    /// density follows the continuity equation, clamped to ρ ≥ ρ₀.
+    #[default]
+    #[serde(rename = "dbc")]
+    Dynamic,
+    /// Modified DBC (English et al. 2022): before each force evaluation the wall density is
+    /// the fluid's, reconstructed to first order at the wall particle's mirror image across
+    /// the wall line and extrapolated back (boundary/modified.rs).
+    #[serde(rename = "mdbc")]
+    Modified,
+    /// DBC walls (continuity, clamp) whose density is re-initialised with the mDBC
+    /// reconstruction every `filter_interval` steps, when the fluid's density filter runs: the
+    /// walls keep DBC's local repulsion, and the re-initialisation erases the history (the
+    /// clamp's ratchet) that DBC walls otherwise accumulate.
+    #[serde(rename = "dbc-reset")]
+    DynamicReset,
+}
+
+/// The wall lines of a geometry (m): a wall particle beyond or on one of them is mirrored
+/// across it to find its ghost node (modified DBC).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct WallPlanes {
+    pub x_lo: Option<Real>,
+    pub x_hi: Option<Real>,
+    pub y_lo: Option<Real>,
+    pub y_hi: Option<Real>,
+}
+
+impl WallPlanes {
+    /// The ghost node of a wall particle at (x, y): its mirror image across every wall line
+    /// it lies on or beyond (a corner particle is mirrored through the corner).
+    pub fn ghost(&self, x: Real, y: Real) -> (Real, Real) {
+        let mirror = |v: Real, lo: Option<Real>, hi: Option<Real>| match (lo, hi) {
+            (Some(a), _) if v <= a => 2.0 * a - v,
+            (_, Some(b)) if v >= b => 2.0 * b - v,
+            _ => v,
+        };
+        (mirror(x, self.x_lo, self.x_hi), mirror(y, self.y_lo, self.y_hi))
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Precision {
     /// Everything in f64 (the paper's and SPHysics' double precision).
@@ -212,6 +255,12 @@ pub struct SolverConfig {
     pub body_force: [Real; 2],
     /// Period in x, m (None: not periodic).
     pub periodic_length: Option<Real>,
+    /// Wall treatment.
+    #[serde(default)]
+    pub boundary: BoundaryKind,
+    /// The geometry's wall lines (set by `Solver::from_geometry`; needed by `"mdbc"`).
+    #[serde(default)]
+    pub wall_planes: Option<WallPlanes>,
     /// Neighbour-list skin as a fraction of the support radius 2h.
     pub neighbour_skin: Real,
     /// Worker threads (0: all cores).
@@ -266,6 +315,8 @@ impl SolverConfig {
             gravity: [0.0, -9.81],
             body_force: [0.0, 0.0],
             periodic_length: None,
+            boundary: BoundaryKind::Dynamic,
+            wall_planes: None,
             neighbour_skin: 0.05,
             threads: 0,
             adaptive_threads: true,
@@ -330,6 +381,12 @@ impl SolverConfig {
             return Err(CoreError::config(
                 "numerics.neighbour_skin",
                 "must be in [0, 1]",
+            ));
+        }
+        if self.boundary != BoundaryKind::Dynamic && self.wall_planes.is_none() {
+            return Err(CoreError::config(
+                "numerics.boundary",
+                "\"mdbc\" and \"dbc-reset\" are available for the flume and the channel (flat walls, built by Solver::from_geometry); a tank's corners are not filled to the kernel's reach by its wall lattice, and particles given directly have no wall lines: use \"dbc\"",
             ));
         }
         if let Some(l) = self.periodic_length {

@@ -10,6 +10,7 @@ use std::collections::BTreeSet;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::WallPlanes;
 use crate::eos::Eos;
 use crate::error::CoreError;
 use crate::state::{ParticleKind, Particles};
@@ -93,6 +94,9 @@ fn cells(field: &str, length: Real, dx: Real) -> Result<usize, CoreError> {
 pub struct Layout {
     pub particles: Particles,
     pub periodic_length: Option<Real>,
+    /// The wall lines (modified DBC mirrors wall particles across them); None for the tank,
+    /// whose corners the staggered wall lattice does not fill to the kernel's reach.
+    pub wall_planes: Option<WallPlanes>,
     /// Highest fluid level at start, m.
     pub surface: Real,
 }
@@ -146,6 +150,7 @@ pub fn build(
                 particles: p,
                 periodic_length: Some(nx as Real * dx),
                 surface: ny as Real * dx,
+                wall_planes: Some(WallPlanes { y_lo: Some(0.0), ..Default::default() }),
             })
         }
         GeometrySpec::Channel { length, height } => {
@@ -162,6 +167,7 @@ pub fn build(
                 particles: p,
                 periodic_length: Some(nx as Real * dx),
                 surface: ny as Real * dx,
+                wall_planes: Some(WallPlanes { y_lo: Some(0.0), y_hi: Some(*height), ..Default::default() }),
             })
         }
         GeometrySpec::Tank {
@@ -248,6 +254,7 @@ pub fn build(
                 particles: p,
                 periodic_length: None,
                 surface,
+                wall_planes: None,
             })
         }
     }

@@ -3,7 +3,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::config::{DepthSource, FilterKind, IntegratorKind, Precision, SolverConfig, TurbulenceKind};
+use crate::config::{BoundaryKind, DepthSource, FilterKind, IntegratorKind, Precision, SolverConfig, TurbulenceKind};
 use crate::eos::Eos;
 use crate::error::CoreError;
 use crate::forces::{self, NeighbourData, PairParams, Rates};
@@ -113,6 +113,9 @@ pub struct Solver {
     /// The viscous Δt bound at the last Δt pass, s.
     viscous_dt: Real,
     pool: Threads,
+    mdbc: crate::boundary::modified::Scratch,
+    /// Wall particles whose mDBC fit fell back to Shepard (summed over evaluations).
+    pub mdbc_fallbacks: u64,
 }
 
 impl Solver {
@@ -128,6 +131,7 @@ impl Solver {
         let g_normal = -config.gravity[1];
         let layout = geometry::build(spec, config.dx, wall_layers, &eos, g_normal, initial)?;
         config.periodic_length = layout.periodic_length;
+        config.wall_planes = layout.wall_planes;
         Self::new(config, layout.particles)
     }
 
@@ -198,6 +202,8 @@ impl Solver {
             motion_bounds: (0.0, 0.0),
             viscous_dt: Real::INFINITY,
             pool,
+            mdbc: Default::default(),
+            mdbc_fallbacks: 0,
         };
         let pool = solver.pool.active_pool();
         pool.install(|| {
@@ -313,6 +319,9 @@ impl Solver {
     /// next evaluation will use (from this evaluation's velocity gradient).
     fn evaluate(&mut self) {
         let t = Instant::now();
+        if self.config.boundary == BoundaryKind::Modified {
+            self.apply_mdbc(false);
+        }
         let mixed = self.config.precision == Precision::Mixed;
         if mixed {
             forces::mixed::pack(&self.particles, &self.eos, &mut self.data32);
@@ -543,7 +552,8 @@ impl Solver {
                 self.evaluate();
                 let t = Instant::now();
                 let corrective = self.steps % self.config.verlet_interval as u64 == 0;
-                verlet::advance(&mut self.particles, &self.rates, dt, corrective, &self.eos, self.periodic);
+                let walls = self.config.boundary != BoundaryKind::Modified;
+                verlet::advance(&mut self.particles, &self.rates, dt, corrective, &self.eos, self.periodic, walls);
                 self.times.integrate += t.elapsed().as_secs_f64();
             }
         }
@@ -553,6 +563,11 @@ impl Solver {
             && self.steps % self.config.filter_interval as u64 == 0
         {
             self.apply_filter();
+        }
+        if self.config.boundary == BoundaryKind::DynamicReset && self.steps % self.config.filter_interval as u64 == 0 {
+            let t = Instant::now();
+            self.apply_mdbc(true);
+            self.times.filter += t.elapsed().as_secs_f64();
         }
         let t = Instant::now();
         let scan = self.scan();
@@ -578,7 +593,8 @@ impl Solver {
     /// φ = φⁿ + θ (dφ/dt) from the saved state and the last rates (and P from the EOS).
     fn advance_from_saved(&mut self, theta: Real) {
         let t = Instant::now();
-        predictor_corrector::advance(&mut self.particles, &self.saved, &self.rates, theta, &self.eos, self.periodic);
+        let walls = self.config.boundary != BoundaryKind::Modified;
+        predictor_corrector::advance(&mut self.particles, &self.saved, &self.rates, theta, &self.eos, self.periodic, walls);
         self.times.integrate += t.elapsed().as_secs_f64();
     }
 
@@ -589,6 +605,24 @@ impl Solver {
             .par_iter_mut()
             .zip(&self.particles.rho)
             .for_each(|(p, &rho)| *p = eos.pressure(rho));
+    }
+
+    /// Wall densities from the fluid (boundary/modified.rs); `clamp`: not below ρ₀ (DBC's rule).
+    fn apply_mdbc(&mut self, clamp: bool) {
+        let eos = self.eos;
+        let rho0 = self.config.rho0;
+        let planes = self.config.wall_planes.unwrap_or_default();
+        self.mdbc_fallbacks += crate::boundary::modified::apply(
+            &mut self.particles,
+            &self.kernel,
+            self.periodic,
+            &planes,
+            rho0,
+            rho0 * self.config.gravity[1] / (self.config.c0 * self.config.c0),
+            |rho| if clamp { rho.max(rho0) } else { rho },
+            |rho| eos.pressure(rho),
+            &mut self.mdbc,
+        ) as u64;
     }
 
     fn apply_filter(&mut self) {

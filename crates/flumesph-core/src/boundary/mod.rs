@@ -1,2 +1,3 @@
 //! Boundary treatments.
 pub mod dynamic;
+pub mod modified;

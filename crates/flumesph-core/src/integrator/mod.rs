@@ -2,7 +2,8 @@
 //! rates; `update_each` walks the particle arrays in parallel chunks and applies a scheme's
 //! per-particle rule, then the parts the schemes share: fluid particles take the new
 //! position, velocity and density, wall particles the density only (clamped to ρ ≥ ρ₀, see
-//! boundary/dynamic.rs), and P(ρ) follows from the EOS.
+//! boundary/dynamic.rs; under the modified DBC the walls keep the density it gave them at
+//! the last force evaluation), and P(ρ) follows from the EOS.
 use rayon::prelude::*;
 
 use crate::boundary::dynamic::clamp_density;
@@ -36,7 +37,8 @@ pub struct Update {
 }
 
 /// Apply `rule(i, slot)` to every particle i (in parallel chunks of `neighbours::CHUNK`).
-pub fn update_each<F>(p: &mut Particles, eos: &Eos, periodic: crate::neighbours::Periodic, rule: F)
+/// `walls_evolve`: wall densities follow the rule (DBC); false leaves them as they are (mDBC).
+pub fn update_each<F>(p: &mut Particles, eos: &Eos, periodic: crate::neighbours::Periodic, walls_evolve: bool, rule: F)
 where
     F: Fn(usize, Slot) -> Update + Sync,
 {
@@ -85,7 +87,7 @@ where
                     u[k] = new.u;
                     v[k] = new.v;
                     rho[k] = new.rho;
-                } else {
+                } else if walls_evolve {
                     rho[k] = clamp_density(new.rho, eos.rho0);
                 }
                 pressure[k] = eos.pressure(rho[k]);

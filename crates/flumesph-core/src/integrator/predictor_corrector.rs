@@ -43,8 +43,9 @@ pub fn advance(
     theta: Real,
     eos: &Eos,
     periodic: Periodic,
+    walls_evolve: bool,
 ) {
-    super::update_each(p, eos, periodic, |i, _| {
+    super::update_each(p, eos, periodic, walls_evolve, |i, _| {
         let r = &rates[i];
         Update {
             x: saved.x[i] + theta * r.vx,

@@ -15,9 +15,9 @@ use crate::state::Particles;
 use crate::Real;
 
 /// One Verlet step from φⁿ (the state) and φ^{n−1} (`*_prev`), which then becomes φⁿ.
-pub fn advance(p: &mut Particles, rates: &[Rates], dt: Real, corrective: bool, eos: &Eos, periodic: Periodic) {
+pub fn advance(p: &mut Particles, rates: &[Rates], dt: Real, corrective: bool, eos: &Eos, periodic: Periodic, walls_evolve: bool) {
     let step = if corrective { dt } else { 2.0 * dt };
-    super::update_each(p, eos, periodic, |i, s| {
+    super::update_each(p, eos, periodic, walls_evolve, |i, s| {
         let r = &rates[i];
         let (rho_from, u_from, v_from) = if corrective { (s.rho, s.u, s.v) } else { (*s.rho_prev, *s.u_prev, *s.v_prev) };
         (*s.u_prev, *s.v_prev, *s.rho_prev) = (s.u, s.v, s.rho);

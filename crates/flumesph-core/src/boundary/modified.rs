@@ -1,0 +1,182 @@
+//! Modified dynamic boundary condition, mDBC (English, Domínguez, Vacondio, Crespo, Stansby,
+//! Lind, Chiapponi & Gómez-Gesteira 2022, Comp. Part. Mech. 9, 1-15,
+//! doi:10.1007/s40571-021-00403-3).
+//!
+//! Wall particles stay where DBC puts them, but their density no longer follows their own
+//! continuity equation. Before every force evaluation, each wall particle b takes the
+//! density of the fluid at its ghost node g (its mirror image across the wall line, see
+//! `WallPlanes::ghost`), carried back to b along the hydrostatic gradient:
+//!
+//!   ρ_b = ρ_g + (ρ₀ g_y / c₀²)(y_b − y_g),
+//!
+//! with ρ_g the weighted least-squares linear fit to the fluid densities around g:
+//! A c = Σ_f m_f W_gf (1, x_fg, y_fg)ᵀ, A = Σ_f V_f W_gf [1 x y]ᵀ[1 x y] (x_fg = x_f − x_g),
+//! the moment matrix of the MLS filter (filter/mls_dilts_1999.rs; coordinates scaled by 1/h),
+//! ρ_g = c₀ (exact for a linear density field). English et al. extrapolate with the fitted
+//! gradient (c₁, c₂) instead; here that gradient's noise, carried 2-5 Δx down to the deepest
+//! wall layers, swung those walls' pressures by kilopascals and let fluid through the bed of
+//! a flume within 5 s (docs/numerics.md), so only its hydrostatic part is used.
+//! Where A is near-singular the Shepard value Σ m W / Σ V W is used; with no fluid near g the
+//! wall gets ρ₀.
+//! The result is not clamped (English et al. do not): a clamp at ρ₀ let the fluid through
+//! the bed whenever an acoustic expansion passed over it. The integrators leave mDBC walls'
+//! densities alone between evaluations (they have no continuity equation of their own).
+//!
+//! Why: under DBC a wall particle's density is its own kernel sum of the fluid plus a
+//! constant fixed by its history, and the clamp ratchets that constant upward whenever the
+//! fluid above thins: over a flume bed the wall densities spread to +0.9 kg/m³ (3 kPa)
+//! within a second, the fluid lifts off the bed, and the bumpy wall pressure takes the
+//! bed friction measured in docs/validation.md. mDBC walls carry the fluid's own pressure.
+use rayon::prelude::*;
+
+use crate::config::WallPlanes;
+use crate::filter::mls_dilts_1999::{self, Sums};
+use crate::kernel::Kernel;
+use crate::neighbours::{CellGrid, Periodic};
+use crate::state::{ParticleKind, Particles};
+use crate::Real;
+
+/// Scratch kept between calls (the fluid grid and its order).
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    fluid: Vec<usize>,
+    fx: Vec<Real>,
+    fy: Vec<Real>,
+    order: Vec<u32>,
+    cells: Vec<u32>,
+    walls: Vec<usize>,
+}
+
+/// A wall particle's density from the MLS sums at its ghost node (ρ_g: the MLS filter's value
+/// there, the centre of the linear least-squares fit) plus `down` = (ρ₀ g_y/c₀²)(y_b − y_g);
+/// the Shepard value Σ m W / Σ V W where A is near-singular (then the flag is true).
+#[inline]
+pub fn from_sums(s: &Sums, vw_sum: Real, down: Real) -> (Real, bool) {
+    match mls_dilts_1999::density(s) {
+        Some(rho) => (rho + down, false),
+        None => (s.m_w / vw_sum + down, true),
+    }
+}
+
+/// Sets the density (`limit`ed, and the pressure through `pressure`) of every wall particle
+/// from the fluid at its ghost node. Returns the number of walls that fell back to Shepard.
+pub fn apply(
+    p: &mut Particles,
+    kernel: &Kernel,
+    periodic: Periodic,
+    planes: &WallPlanes,
+    rho0: Real,
+    hydrostatic_gradient: Real,
+    limit: impl Fn(Real) -> Real + Sync,
+    pressure: impl Fn(Real) -> Real + Sync,
+    scratch: &mut Scratch,
+) -> usize {
+    let s = scratch;
+    s.fluid.clear();
+    s.walls.clear();
+    for i in 0..p.len() {
+        match p.kind[i] {
+            ParticleKind::Fluid => s.fluid.push(i),
+            ParticleKind::Wall => s.walls.push(i),
+        }
+    }
+    if s.walls.is_empty() {
+        return 0;
+    }
+    s.fx.clear();
+    s.fx.extend(s.fluid.iter().map(|&i| p.x[i]));
+    s.fy.clear();
+    s.fy.extend(s.fluid.iter().map(|&i| p.y[i]));
+    let support = kernel.support();
+    let h = kernel.h;
+    let mut grid = CellGrid::fit(&s.fx, &s.fy, support, periodic.length);
+    grid.sort(&s.fx, &s.fy, &mut s.order, &mut s.cells);
+    let (fluid, order) = (&s.fluid, &s.order);
+    let pp = &*p;
+    let results: Vec<(Real, bool)> = s
+        .walls
+        .par_iter()
+        .map(|&b| {
+            let (gx, gy) = planes.ghost(pp.x[b], pp.y[b]);
+            let gx = periodic.wrap(gx);
+            let mut sums = Sums::default();
+            let mut vw_sum = 0.0;
+            let (cx, cy) = grid.cell_xy(gx, gy);
+            grid.for_each_neighbour_cell(cx, cy, |range| {
+                for slot in range {
+                    let f = fluid[order[slot] as usize];
+                    let dx = periodic.dx(pp.x[f], gx);
+                    let dy = pp.y[f] - gy;
+                    let r2 = dx * dx + dy * dy;
+                    if r2 >= support * support {
+                        continue;
+                    }
+                    let w = kernel.w(r2.sqrt());
+                    let vol = pp.mass[f] / pp.rho[f];
+                    sums.add(pp.mass[f], vol, dx, dy, w, h);
+                    vw_sum += vol * w;
+                }
+            });
+            if vw_sum <= 0.0 {
+                return (rho0, false);
+            }
+            let (rho, fell_back) = from_sums(&sums, vw_sum, hydrostatic_gradient * (pp.y[b] - gy));
+            (limit(rho), fell_back)
+        })
+        .collect();
+    let mut fallbacks = 0;
+    for (&b, &(rho, fell_back)) in s.walls.iter().zip(&results) {
+        p.rho[b] = rho;
+        p.p[b] = pressure(rho);
+        fallbacks += fell_back as usize;
+    }
+    fallbacks
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::KernelKind;
+
+    #[test]
+    fn a_hydrostatic_column_gives_its_own_density_below_the_bed() {
+        // Fluid on a lattice above the bed line y = 0 with the linear hydrostatic density
+        // ρ = ρ₀ + G (y − H) (G = ρ₀ g_y/c₀² < 0) plus a streamwise gradient; a wall particle
+        // at (x_b, −Δx) has its ghost at (x_b, +Δx). The fit there (exact for a linear field,
+        // the streamwise part included) carried down by G (y_b − y_g) gives ρ(x_b, y_b).
+        let (dx, h) = (1.0e-3, 1.5e-3);
+        let k = Kernel::new(KernelKind::CubicSpline, h);
+        let g = 1000.0 * -9.81 / (60.0f64 * 60.0);
+        let rho_at = |x: Real, y: Real| 1000.0 + g * (y - 0.03) + 0.5 * x;
+        let (xb, yb) = (0.3e-3, -1.0e-3);
+        let (gx, gy) = WallPlanes { y_lo: Some(0.0), ..Default::default() }.ghost(xb, yb);
+        assert_eq!((gx, gy), (xb, 1.0e-3));
+        let (mut s, mut vw) = (Sums::default(), 0.0);
+        for i in -6..=6 {
+            for j in 0..6 {
+                let (x, y) = ((i as Real + 0.5) * dx, (j as Real + 0.5) * dx);
+                let (ddx, ddy) = (x - gx, y - gy);
+                let r = (ddx * ddx + ddy * ddy).sqrt();
+                if r >= 2.0 * h {
+                    continue;
+                }
+                let vol = dx * dx;
+                s.add(rho_at(x, y) * vol, vol, ddx, ddy, k.w(r), h);
+                vw += vol * k.w(r);
+            }
+        }
+        let (got, fell_back) = from_sums(&s, vw, g * (yb - gy));
+        assert!(!fell_back);
+        assert!((got - rho_at(xb, yb)).abs() < 1e-9, "{got} vs {}", rho_at(xb, yb));
+    }
+
+    #[test]
+    fn ghosts_mirror_across_every_line_they_pass() {
+        let planes = WallPlanes { x_lo: Some(0.0), x_hi: Some(1.0), y_lo: Some(0.0), y_hi: None };
+        assert_eq!(planes.ghost(0.5, -0.01), (0.5, 0.01));
+        assert_eq!(planes.ghost(-0.01, 0.3), (0.01, 0.3));
+        assert_eq!(planes.ghost(1.02, 0.3), (0.98, 0.3));
+        assert_eq!(planes.ghost(-0.01, -0.02), (0.01, 0.02)); // corner: through the corner
+        assert_eq!(planes.ghost(0.5, 0.0), (0.5, 0.0)); // on the line: itself
+    }
+}
