@@ -126,6 +126,22 @@ impl Solver {
         wall_layers: usize,
         initial: &InitialVelocity,
     ) -> Result<Self, CoreError> {
+        if config.boundary != BoundaryKind::Dynamic {
+            // Layers Δx/2 apart from the wall line down to the first fluid row's reach (it sits
+            // Δx/2 inside the fluid and reaches 2h): mDBC walls do not compress to make up for
+            // missing ones.
+            let needed = (2.0 * (2.0 * config.h / config.dx - 0.5) - 1e-9).ceil() as usize + 1;
+            if wall_layers < needed {
+                return Err(CoreError::config(
+                    "numerics.wall_layers",
+                    format!(
+                        "{wall_layers} is too few for numerics.boundary = {:?}: its walls must fill the kernel's reach 2h = {:.2} Δx below the first fluid row, which takes at least {needed} layers (Δx/2 apart)",
+                        if config.boundary == BoundaryKind::Modified { "mdbc" } else { "dbc-reset" },
+                        2.0 * config.h / config.dx
+                    ),
+                ));
+            }
+        }
         let eos = Eos::new(config.eos, config.rho0, config.c0, config.gamma);
         // g cosθ, the bed-normal component of gravity, sets the hydrostatic start.
         let g_normal = -config.gravity[1];
@@ -621,6 +637,8 @@ impl Solver {
             rho0 * self.config.gravity[1] / (self.config.c0 * self.config.c0),
             |rho| if clamp { rho.max(rho0) } else { rho },
             |rho| eos.pressure(rho),
+            self.list.builds,
+            self.config.neighbour_skin,
             &mut self.mdbc,
         ) as u64;
     }

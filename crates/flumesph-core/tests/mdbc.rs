@@ -110,6 +110,10 @@ fn mdbc_without_a_geometry_is_refused() {
     p.push(0.0, 0.0, 0.0, 0.0, 1000.0, 1e-3, ParticleKind::Fluid);
     let err = Solver::new(c.clone(), p).err().expect("refused").to_string();
     assert!(err.contains("numerics.boundary"), "{err}");
+    // Two layers do not fill the kernel's reach (h = 1.5Δx needs 6): refused, field named.
+    let flume = GeometrySpec::Flume { length: 0.04, depth: DEPTH };
+    let err = Solver::from_geometry(c.clone(), &flume, 2, &InitialVelocity::Rest).err().expect("refused").to_string();
+    assert!(err.contains("numerics.wall_layers") && err.contains("at least 6"), "{err}");
     // A tank has corners: refused with the same field named.
     let tank = GeometrySpec::Tank {
         length: 0.02,

@@ -36,15 +36,54 @@ use crate::neighbours::{CellGrid, Periodic};
 use crate::state::{ParticleKind, Particles};
 use crate::Real;
 
-/// Scratch kept between calls (the fluid grid and its order).
+/// Candidate lists kept between calls: for each wall particle, the fluid particles within
+/// 2h(1 + skin) of its ghost node, rebuilt whenever the neighbour list is (the particles are
+/// reordered then, and the solver's skin rule guarantees no fluid particle has moved by more
+/// than h·skin since: the lists hold every fluid particle inside 2h of a ghost).
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
-    fluid: Vec<usize>,
-    fx: Vec<Real>,
-    fy: Vec<Real>,
-    order: Vec<u32>,
-    cells: Vec<u32>,
+    built: Option<u64>,
     walls: Vec<usize>,
+    ghosts: Vec<(Real, Real)>,
+    offsets: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+impl Scratch {
+    fn rebuild(&mut self, p: &Particles, planes: &WallPlanes, periodic: Periodic, radius: Real) {
+        let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).collect();
+        let fx: Vec<Real> = fluid.iter().map(|&i| p.x[i]).collect();
+        let fy: Vec<Real> = fluid.iter().map(|&i| p.y[i]).collect();
+        let mut grid = CellGrid::fit(&fx, &fy, radius, periodic.length);
+        let (mut order, mut cells) = (Vec::new(), Vec::new());
+        grid.sort(&fx, &fy, &mut order, &mut cells);
+        self.walls.clear();
+        self.walls.extend((0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Wall));
+        self.ghosts.clear();
+        self.offsets.clear();
+        self.entries.clear();
+        self.offsets.push(0);
+        for &b in &self.walls {
+            let (gx, gy) = planes.ghost(p.x[b], p.y[b]);
+            let gx = periodic.wrap(gx);
+            self.ghosts.push((gx, gy));
+            let (cx, cy) = grid.cell_xy(gx, gy);
+            let start = self.entries.len();
+            grid.for_each_neighbour_cell(cx, cy, |range| {
+                for slot in range {
+                    let f = fluid[order[slot] as usize];
+                    let dx = periodic.dx(p.x[f], gx);
+                    let dy = p.y[f] - gy;
+                    if dx * dx + dy * dy < radius * radius {
+                        self.entries.push(f as u32);
+                    }
+                }
+            });
+            // Ascending particle order: the sums' order, hence the bits, depend on nothing else.
+            self.entries[start..].sort_unstable();
+            self.offsets.push(self.entries.len() as u32);
+        }
+    }
 }
 
 /// A wall particle's density from the MLS sums at its ghost node (ρ_g: the MLS filter's value
@@ -69,54 +108,43 @@ pub fn apply(
     hydrostatic_gradient: Real,
     limit: impl Fn(Real) -> Real + Sync,
     pressure: impl Fn(Real) -> Real + Sync,
+    builds: u64,
+    skin: Real,
     scratch: &mut Scratch,
 ) -> usize {
     let s = scratch;
-    s.fluid.clear();
-    s.walls.clear();
-    for i in 0..p.len() {
-        match p.kind[i] {
-            ParticleKind::Fluid => s.fluid.push(i),
-            ParticleKind::Wall => s.walls.push(i),
-        }
+    let support = kernel.support();
+    let h = kernel.h;
+    if s.built != Some(builds) {
+        s.rebuild(p, planes, periodic, support * (1.0 + skin));
+        s.built = Some(builds);
     }
     if s.walls.is_empty() {
         return 0;
     }
-    s.fx.clear();
-    s.fx.extend(s.fluid.iter().map(|&i| p.x[i]));
-    s.fy.clear();
-    s.fy.extend(s.fluid.iter().map(|&i| p.y[i]));
-    let support = kernel.support();
-    let h = kernel.h;
-    let mut grid = CellGrid::fit(&s.fx, &s.fy, support, periodic.length);
-    grid.sort(&s.fx, &s.fy, &mut s.order, &mut s.cells);
-    let (fluid, order) = (&s.fluid, &s.order);
     let pp = &*p;
-    let results: Vec<(Real, bool)> = s
-        .walls
-        .par_iter()
-        .map(|&b| {
-            let (gx, gy) = planes.ghost(pp.x[b], pp.y[b]);
-            let gx = periodic.wrap(gx);
+    let (offsets, entries) = (&s.offsets, &s.entries);
+    let results: Vec<(Real, bool)> = (0..s.walls.len())
+        .into_par_iter()
+        .with_min_len(crate::neighbours::CHUNK)
+        .map(|k| {
+            let b = s.walls[k];
+            let (gx, gy) = s.ghosts[k];
             let mut sums = Sums::default();
             let mut vw_sum = 0.0;
-            let (cx, cy) = grid.cell_xy(gx, gy);
-            grid.for_each_neighbour_cell(cx, cy, |range| {
-                for slot in range {
-                    let f = fluid[order[slot] as usize];
-                    let dx = periodic.dx(pp.x[f], gx);
-                    let dy = pp.y[f] - gy;
-                    let r2 = dx * dx + dy * dy;
-                    if r2 >= support * support {
-                        continue;
-                    }
-                    let w = kernel.w(r2.sqrt());
-                    let vol = pp.mass[f] / pp.rho[f];
-                    sums.add(pp.mass[f], vol, dx, dy, w, h);
-                    vw_sum += vol * w;
+            for &f in &entries[offsets[k] as usize..offsets[k + 1] as usize] {
+                let f = f as usize;
+                let dx = periodic.dx(pp.x[f], gx);
+                let dy = pp.y[f] - gy;
+                let r2 = dx * dx + dy * dy;
+                if r2 >= support * support {
+                    continue;
                 }
-            });
+                let w = kernel.w(r2.sqrt());
+                let vol = pp.mass[f] / pp.rho[f];
+                sums.add(pp.mass[f], vol, dx, dy, w, h);
+                vw_sum += vol * w;
+            }
             if vw_sum <= 0.0 {
                 return (rho0, false);
             }
