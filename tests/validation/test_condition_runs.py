@@ -95,3 +95,21 @@ def test_condition_reproduces_table1_velocity(n):
     case = Case.preset(f"condition-{n}").with_overrides({"numerics.dx": 0.003, "initial.velocity": "column", "time.t_end": 30.0})
     s = Simulation(case).run()
     assert abs(s["velocity_error_pct"]) < 5.0, s
+
+
+def test_mdbc_takes_less_momentum_than_the_dbc_bed():
+    """The modified DBC exists to remove the DBC bed's numerical friction (numerics.md, "Wall
+    treatment"; examples/wall_force.py measured 1.8 Pa of wall force under DBC and 0.2 Pa
+    under mdbc over t = 0.2-1 s, the column model's bed stress being 0.25 Pa). Same start,
+    same 0.5 s (Verlet), both with 6 wall layers: the fluid's momentum loss per unit bed area
+    beyond the column's balance of weight and drag is what the bed takes. Measured over the
+    0.5 s: U falls by 7.8 mm/s under DBC and by 3.2 mm/s (0.41 of it) under mdbc, part of which
+    is the start-up adjustment both share. Asserted: mdbc loses less than 0.6 of DBC's."""
+    loss = {}
+    for boundary in ("dbc", "mdbc"):
+        sim = Simulation(coarse_condition_1(**{"numerics.boundary": boundary, "numerics.wall_layers": 6, "numerics.integrator": "verlet"}))
+        u0, _ = sim.statistics.measure(sim.particles())
+        sim.advance_to(0.5)
+        u1, _ = sim.statistics.measure(sim.particles())
+        loss[boundary] = u0 - u1
+    assert 0.0 < loss["mdbc"] < 0.6 * loss["dbc"], loss
