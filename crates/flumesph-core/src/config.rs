@@ -90,12 +90,6 @@ pub enum BoundaryKind {
     /// the wall line and extrapolated back (boundary/modified.rs).
     #[serde(rename = "mdbc")]
     Modified,
-    /// DBC walls (continuity, clamp) whose density is re-initialised with the mDBC
-    /// reconstruction every `filter_interval` steps, when the fluid's density filter runs: the
-    /// walls keep DBC's local repulsion, and the re-initialisation erases the history (the
-    /// clamp's ratchet) that DBC walls otherwise accumulate.
-    #[serde(rename = "dbc-reset")]
-    DynamicReset,
 }
 
 /// The wall lines of a geometry (m): a wall particle beyond or on one of them is mirrored
@@ -386,7 +380,7 @@ impl SolverConfig {
         if self.boundary != BoundaryKind::Dynamic && self.wall_planes.is_none() {
             return Err(CoreError::config(
                 "numerics.boundary",
-                "\"mdbc\" and \"dbc-reset\" are available for the flume and the channel (flat walls, built by Solver::from_geometry); a tank's corners are not filled to the kernel's reach by its wall lattice, and particles given directly have no wall lines: use \"dbc\"",
+                "\"mdbc\" is available for the flume and the channel (flat walls, built by Solver::from_geometry); a tank's corners are not filled to the kernel's reach by its wall lattice, and particles given directly have no wall lines: use \"dbc\"",
             ));
         }
         if let Some(l) = self.periodic_length {

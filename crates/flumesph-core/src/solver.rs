@@ -135,8 +135,7 @@ impl Solver {
                 return Err(CoreError::config(
                     "numerics.wall_layers",
                     format!(
-                        "{wall_layers} is too few for numerics.boundary = {:?}: its walls must fill the kernel's reach 2h = {:.2} Δx below the first fluid row, which takes at least {needed} layers (Δx/2 apart)",
-                        if config.boundary == BoundaryKind::Modified { "mdbc" } else { "dbc-reset" },
+                        "{wall_layers} is too few for numerics.boundary = \"mdbc\": its walls must fill the kernel's reach 2h = {:.2} Δx below the first fluid row, which takes at least {needed} layers (Δx/2 apart)",
                         2.0 * config.h / config.dx
                     ),
                 ));
@@ -336,7 +335,7 @@ impl Solver {
     fn evaluate(&mut self) {
         let t = Instant::now();
         if self.config.boundary == BoundaryKind::Modified {
-            self.apply_mdbc(false);
+            self.apply_mdbc();
         }
         let mixed = self.config.precision == Precision::Mixed;
         if mixed {
@@ -568,7 +567,7 @@ impl Solver {
                 self.evaluate();
                 let t = Instant::now();
                 let corrective = self.steps % self.config.verlet_interval as u64 == 0;
-                let walls = self.config.boundary != BoundaryKind::Modified;
+                let walls = self.config.boundary == BoundaryKind::Dynamic;
                 verlet::advance(&mut self.particles, &self.rates, dt, corrective, &self.eos, self.periodic, walls);
                 self.times.integrate += t.elapsed().as_secs_f64();
             }
@@ -580,11 +579,7 @@ impl Solver {
         {
             self.apply_filter();
         }
-        if self.config.boundary == BoundaryKind::DynamicReset && self.steps % self.config.filter_interval as u64 == 0 {
-            let t = Instant::now();
-            self.apply_mdbc(true);
-            self.times.filter += t.elapsed().as_secs_f64();
-        }
+
         let t = Instant::now();
         let scan = self.scan();
         if scan.broken != usize::MAX {
@@ -609,7 +604,7 @@ impl Solver {
     /// φ = φⁿ + θ (dφ/dt) from the saved state and the last rates (and P from the EOS).
     fn advance_from_saved(&mut self, theta: Real) {
         let t = Instant::now();
-        let walls = self.config.boundary != BoundaryKind::Modified;
+        let walls = self.config.boundary == BoundaryKind::Dynamic;
         predictor_corrector::advance(&mut self.particles, &self.saved, &self.rates, theta, &self.eos, self.periodic, walls);
         self.times.integrate += t.elapsed().as_secs_f64();
     }
@@ -623,8 +618,8 @@ impl Solver {
             .for_each(|(p, &rho)| *p = eos.pressure(rho));
     }
 
-    /// Wall densities from the fluid (boundary/modified.rs); `clamp`: not below ρ₀ (DBC's rule).
-    fn apply_mdbc(&mut self, clamp: bool) {
+    /// Wall densities from the fluid (boundary/modified.rs).
+    fn apply_mdbc(&mut self) {
         let eos = self.eos;
         let rho0 = self.config.rho0;
         let planes = self.config.wall_planes.unwrap_or_default();
@@ -635,7 +630,6 @@ impl Solver {
             &planes,
             rho0,
             rho0 * self.config.gravity[1] / (self.config.c0 * self.config.c0),
-            |rho| if clamp { rho.max(rho0) } else { rho },
             |rho| eos.pressure(rho),
             self.list.builds,
             self.config.neighbour_skin,

@@ -97,8 +97,8 @@ pub fn from_sums(s: &Sums, vw_sum: Real, down: Real) -> (Real, bool) {
     }
 }
 
-/// Sets the density (`limit`ed, and the pressure through `pressure`) of every wall particle
-/// from the fluid at its ghost node. Returns the number of walls that fell back to Shepard.
+/// Sets the density (and the pressure, through `pressure`) of every wall particle from the
+/// fluid at its ghost node. Returns the number of walls that fell back to Shepard.
 pub fn apply(
     p: &mut Particles,
     kernel: &Kernel,
@@ -106,7 +106,6 @@ pub fn apply(
     planes: &WallPlanes,
     rho0: Real,
     hydrostatic_gradient: Real,
-    limit: impl Fn(Real) -> Real + Sync,
     pressure: impl Fn(Real) -> Real + Sync,
     builds: u64,
     skin: Real,
@@ -148,8 +147,7 @@ pub fn apply(
             if vw_sum <= 0.0 {
                 return (rho0, false);
             }
-            let (rho, fell_back) = from_sums(&sums, vw_sum, hydrostatic_gradient * (pp.y[b] - gy));
-            (limit(rho), fell_back)
+            from_sums(&sums, vw_sum, hydrostatic_gradient * (pp.y[b] - gy))
         })
         .collect();
     let mut fallbacks = 0;
