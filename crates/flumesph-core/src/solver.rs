@@ -579,7 +579,6 @@ impl Solver {
         {
             self.apply_filter();
         }
-
         let t = Instant::now();
         let scan = self.scan();
         if scan.broken != usize::MAX {

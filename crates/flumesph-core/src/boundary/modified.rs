@@ -15,7 +15,8 @@
 //! ρ_g = c₀ (exact for a linear density field). English et al. extrapolate with the fitted
 //! gradient (c₁, c₂) instead; here that gradient's noise, carried 2-5 Δx down to the deepest
 //! wall layers, swung those walls' pressures by kilopascals and let fluid through the bed of
-//! a flume within 5 s (docs/numerics.md), so only its hydrostatic part is used.
+//! a flume within 2-6 s (docs/numerics.md), so only its hydrostatic part is used. The wall
+//! sums count in the `forces` stage time.
 //! Where A is near-singular the Shepard value Σ m W / Σ V W is used; with no fluid near g the
 //! wall gets ρ₀.
 //! The result is not clamped (English et al. do not): a clamp at ρ₀ let the fluid through
