@@ -12,12 +12,9 @@ import sys
 import numpy as np
 
 from flumesph import Case, Simulation
-from flumesph.cli import parse_value
+from flumesph.cli import parse_sets
 
-overrides = {"numerics.dx": 0.003, "initial.velocity": "column", "numerics.threads": 1}
-for kv in sys.argv[1:]:
-    k, v = kv.split("=", 1)
-    overrides[k] = parse_value(v)
+overrides = {"numerics.dx": 0.003, "initial.velocity": "column", "numerics.threads": 1, **parse_sets(sys.argv[1:])}
 case = Case.preset("condition-1").with_overrides(overrides)
 sim = Simulation(case)
 L, gx = case["domain.length"], case.gravity_vector()[0]

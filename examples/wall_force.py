@@ -18,13 +18,10 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from flumesph import Case, Simulation
-from flumesph.cli import parse_value
+from flumesph.cli import parse_sets
 
 times = [float(t) for t in sys.argv[1].split(",")]
-overrides = {"numerics.dx": 0.003, "initial.velocity": "column", "numerics.threads": 1}
-for kv in sys.argv[2:]:
-    k, v = kv.split("=", 1)
-    overrides[k] = parse_value(v)
+overrides = {"numerics.dx": 0.003, "initial.velocity": "column", "numerics.threads": 1, **parse_sets(sys.argv[2:])}
 case = Case.preset("condition-1").with_overrides(overrides)
 assert case["numerics.kernel"] == "cubic-spline"
 sim = Simulation(case)

@@ -193,6 +193,39 @@ impl CellGrid {
     }
 }
 
+/// The fluid particles sorted into a grid of cells at least `radius` wide, for searches
+/// around arbitrary points (the probe, the modified DBC's ghost nodes).
+pub struct FluidSearch {
+    fluid: Vec<usize>,
+    order: Vec<u32>,
+    grid: CellGrid,
+}
+
+impl FluidSearch {
+    pub fn new(p: &Particles, radius: Real, periodic_length: Option<Real>) -> Self {
+        let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).collect();
+        let fx: Vec<Real> = fluid.iter().map(|&i| p.x[i]).collect();
+        let fy: Vec<Real> = fluid.iter().map(|&i| p.y[i]).collect();
+        let mut grid = CellGrid::fit(&fx, &fy, radius, periodic_length);
+        let (mut order, mut cells) = (Vec::new(), Vec::new());
+        grid.sort(&fx, &fy, &mut order, &mut cells);
+        FluidSearch { fluid, order, grid }
+    }
+
+    /// Calls `visit(i)` for every fluid particle i in the 3×3 cells around (x, y), x already
+    /// wrapped into the period; points outside the grid's rows see the edge rows. The caller
+    /// keeps those within its radius.
+    #[inline]
+    pub fn for_each_candidate(&self, x: Real, y: Real, mut visit: impl FnMut(usize)) {
+        let (cx, cy) = self.grid.cell_xy(x, y);
+        self.grid.for_each_neighbour_cell(cx, cy, |range| {
+            for slot in range {
+                visit(self.fluid[self.order[slot] as usize]);
+            }
+        });
+    }
+}
+
 /// One chunk of the Verlet list: particles `start..start+len`.
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourChunk {

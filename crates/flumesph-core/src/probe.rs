@@ -4,9 +4,8 @@
 //! the free surface (paper Eq. 22: 2 inside the fluid in 2D, lower where the support is cut).
 use rayon::prelude::*;
 
-use crate::neighbours::CellGrid;
+use crate::neighbours::FluidSearch;
 use crate::solver::Solver;
-use crate::state::ParticleKind;
 use crate::Real;
 
 #[derive(Debug, Clone, Default)]
@@ -31,43 +30,31 @@ pub fn probe(solver: &Solver, xs: &[Real], ys: &[Real]) -> ProbeResult {
     let support = kernel.support();
     let nu0 = solver.config.nu;
     let rates = solver.rates();
-    let fluid: Vec<usize> = (0..p.len())
-        .filter(|&i| p.kind[i] == ParticleKind::Fluid)
-        .collect();
-    let fx: Vec<Real> = fluid.iter().map(|&i| p.x[i]).collect();
-    let fy: Vec<Real> = fluid.iter().map(|&i| p.y[i]).collect();
-    let mut grid = CellGrid::fit(&fx, &fy, support, solver.config.periodic_length);
-    let (mut order, mut cells) = (Vec::new(), Vec::new());
-    grid.sort(&fx, &fy, &mut order, &mut cells);
+    let search = FluidSearch::new(p, support, solver.config.periodic_length);
     let n = xs.len();
     let values: Vec<[Real; 8]> = (0..n)
         .into_par_iter()
         .map(|k| {
             let (x, y) = (periodic.wrap(xs[k]), ys[k]);
             let mut s = [0.0; 8];
-            // Points outside the grid's rows still see the edge rows (clamped cell).
-            let (cx, cy) = grid.cell_xy(x, y);
-            grid.for_each_neighbour_cell(cx, cy, |range| {
-                for slot in range {
-                    let i = fluid[order[slot] as usize];
-                    let dx = periodic.dx(x, p.x[i]);
-                    let dy = y - p.y[i];
-                    let r2 = dx * dx + dy * dy;
-                    if r2 >= support * support {
-                        continue;
-                    }
-                    let (w, f) = kernel.w_f(r2.sqrt());
-                    let vw = p.mass[i] / p.rho[i] * w;
-                    let g = rates.get(i).map(|r| r.grad).unwrap_or([0.0; 4]);
-                    s[0] += vw * p.u[i];
-                    s[1] += vw * p.v[i];
-                    s[2] += vw * p.p[i];
-                    s[3] += vw * p.rho[i];
-                    s[4] += vw * p.rho[i] * (nu0 + p.nu_t[i]) * (g[1] + g[2]);
-                    s[5] += vw * p.nu_t[i];
-                    s[6] += vw;
-                    s[7] -= p.mass[i] / p.rho[i] * r2 * f;
+            search.for_each_candidate(x, y, |i| {
+                let dx = periodic.dx(x, p.x[i]);
+                let dy = y - p.y[i];
+                let r2 = dx * dx + dy * dy;
+                if r2 >= support * support {
+                    return;
                 }
+                let (w, f) = kernel.w_f(r2.sqrt());
+                let vw = p.mass[i] / p.rho[i] * w;
+                let g = rates.get(i).map(|r| r.grad).unwrap_or([0.0; 4]);
+                s[0] += vw * p.u[i];
+                s[1] += vw * p.v[i];
+                s[2] += vw * p.p[i];
+                s[3] += vw * p.rho[i];
+                s[4] += vw * p.rho[i] * (nu0 + p.nu_t[i]) * (g[1] + g[2]);
+                s[5] += vw * p.nu_t[i];
+                s[6] += vw;
+                s[7] -= p.mass[i] / p.rho[i] * r2 * f;
             });
             s
         })

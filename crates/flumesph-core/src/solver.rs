@@ -114,8 +114,6 @@ pub struct Solver {
     viscous_dt: Real,
     pool: Threads,
     mdbc: crate::boundary::modified::Scratch,
-    /// Wall particles whose mDBC fit fell back to Shepard (summed over evaluations).
-    pub mdbc_fallbacks: u64,
 }
 
 impl Solver {
@@ -218,7 +216,6 @@ impl Solver {
             viscous_dt: Real::INFINITY,
             pool,
             mdbc: Default::default(),
-            mdbc_fallbacks: 0,
         };
         let pool = solver.pool.active_pool();
         pool.install(|| {
@@ -619,21 +616,17 @@ impl Solver {
 
     /// Wall densities from the fluid (boundary/modified.rs).
     fn apply_mdbc(&mut self) {
-        let eos = self.eos;
-        let rho0 = self.config.rho0;
-        let planes = self.config.wall_planes.unwrap_or_default();
-        self.mdbc_fallbacks += crate::boundary::modified::apply(
+        crate::boundary::modified::apply(
             &mut self.particles,
             &self.kernel,
+            &self.eos,
+            self.config.gravity[1],
             self.periodic,
-            &planes,
-            rho0,
-            rho0 * self.config.gravity[1] / (self.config.c0 * self.config.c0),
-            |rho| eos.pressure(rho),
+            &self.config.wall_planes.unwrap_or_default(),
             self.list.builds,
             self.config.neighbour_skin,
             &mut self.mdbc,
-        ) as u64;
+        );
     }
 
     fn apply_filter(&mut self) {

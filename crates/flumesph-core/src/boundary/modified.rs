@@ -31,9 +31,10 @@
 use rayon::prelude::*;
 
 use crate::config::WallPlanes;
+use crate::eos::Eos;
 use crate::filter::mls_dilts_1999::{self, Sums};
 use crate::kernel::Kernel;
-use crate::neighbours::{CellGrid, Periodic};
+use crate::neighbours::{FluidSearch, Periodic};
 use crate::state::{ParticleKind, Particles};
 use crate::Real;
 
@@ -52,12 +53,7 @@ pub struct Scratch {
 
 impl Scratch {
     fn rebuild(&mut self, p: &Particles, planes: &WallPlanes, periodic: Periodic, radius: Real) {
-        let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).collect();
-        let fx: Vec<Real> = fluid.iter().map(|&i| p.x[i]).collect();
-        let fy: Vec<Real> = fluid.iter().map(|&i| p.y[i]).collect();
-        let mut grid = CellGrid::fit(&fx, &fy, radius, periodic.length);
-        let (mut order, mut cells) = (Vec::new(), Vec::new());
-        grid.sort(&fx, &fy, &mut order, &mut cells);
+        let search = FluidSearch::new(p, radius, periodic.length);
         self.walls.clear();
         self.walls.extend((0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Wall));
         self.ghosts.clear();
@@ -68,16 +64,12 @@ impl Scratch {
             let (gx, gy) = planes.ghost(p.x[b], p.y[b]);
             let gx = periodic.wrap(gx);
             self.ghosts.push((gx, gy));
-            let (cx, cy) = grid.cell_xy(gx, gy);
             let start = self.entries.len();
-            grid.for_each_neighbour_cell(cx, cy, |range| {
-                for slot in range {
-                    let f = fluid[order[slot] as usize];
-                    let dx = periodic.dx(p.x[f], gx);
-                    let dy = p.y[f] - gy;
-                    if dx * dx + dy * dy < radius * radius {
-                        self.entries.push(f as u32);
-                    }
+            search.for_each_candidate(gx, gy, |f| {
+                let dx = periodic.dx(p.x[f], gx);
+                let dy = p.y[f] - gy;
+                if dx * dx + dy * dy < radius * radius {
+                    self.entries.push(f as u32);
                 }
             });
             // Ascending particle order: the sums' order, hence the bits, depend on nothing else.
@@ -98,20 +90,20 @@ pub fn from_sums(s: &Sums, vw_sum: Real, down: Real) -> (Real, bool) {
     }
 }
 
-/// Sets the density (and the pressure, through `pressure`) of every wall particle from the
-/// fluid at its ghost node. Returns the number of walls that fell back to Shepard.
+/// Sets the density and pressure of every wall particle from the fluid at its ghost node
+/// (`g_y`: gravity normal to the bed, m/s²). The candidate lists are rebuilt when `builds`
+/// (the neighbour list's build count) has changed since the last call.
 pub fn apply(
     p: &mut Particles,
     kernel: &Kernel,
+    eos: &Eos,
+    g_y: Real,
     periodic: Periodic,
     planes: &WallPlanes,
-    rho0: Real,
-    hydrostatic_gradient: Real,
-    pressure: impl Fn(Real) -> Real + Sync,
     builds: u64,
     skin: Real,
     scratch: &mut Scratch,
-) -> usize {
+) {
     let s = scratch;
     let support = kernel.support();
     let h = kernel.h;
@@ -119,12 +111,10 @@ pub fn apply(
         s.rebuild(p, planes, periodic, support * (1.0 + skin));
         s.built = Some(builds);
     }
-    if s.walls.is_empty() {
-        return 0;
-    }
+    let hydrostatic_gradient = eos.rho0 * g_y / (eos.c0 * eos.c0);
     let pp = &*p;
     let (offsets, entries) = (&s.offsets, &s.entries);
-    let results: Vec<(Real, bool)> = (0..s.walls.len())
+    let densities: Vec<Real> = (0..s.walls.len())
         .into_par_iter()
         .with_min_len(crate::neighbours::CHUNK)
         .map(|k| {
@@ -146,18 +136,15 @@ pub fn apply(
                 vw_sum += vol * w;
             }
             if vw_sum <= 0.0 {
-                return (rho0, false);
+                return eos.rho0;
             }
-            from_sums(&sums, vw_sum, hydrostatic_gradient * (pp.y[b] - gy))
+            from_sums(&sums, vw_sum, hydrostatic_gradient * (pp.y[b] - gy)).0
         })
         .collect();
-    let mut fallbacks = 0;
-    for (&b, &(rho, fell_back)) in s.walls.iter().zip(&results) {
+    for (&b, &rho) in s.walls.iter().zip(&densities) {
         p.rho[b] = rho;
-        p.p[b] = pressure(rho);
-        fallbacks += fell_back as usize;
+        p.p[b] = eos.pressure(rho);
     }
-    fallbacks
 }
 
 #[cfg(test)]
