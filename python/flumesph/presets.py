@@ -112,7 +112,13 @@ def condition(n: int) -> Preset:
             "name": f"condition-{n}",
             "domain": {"kind": "flume", "length": 0.2, "depth": round(depth, 9), "slope": float(r["bed_slope"])},
             "fluid": {"viscosity": 1.0e-6, "sound_speed": 60.0},
-            "numerics": {"dx": 0.0015, "h_over_dx": 1.5, "kernel": "cubic-spline", "cfl": 0.15, "xsph_epsilon": 0.0, "density_filter": "mls", "filter_interval": 30},
+            # The modified DBC bed (6 layers), not the paper's DBC: DBC's wall-density ratchet
+            # takes ~1.8 Pa of a 1.8 Pa weight per bed area at the start and lifts the flow
+            # off the bed; with mdbc U is closer to Table 1 in all four conditions compared
+            # over 30 s at 3 mm (docs/validation.md). The paper's wall: --set
+            # numerics.boundary=dbc --set numerics.wall_layers=2.
+            "numerics": {"dx": 0.0015, "h_over_dx": 1.5, "kernel": "cubic-spline", "cfl": 0.15, "xsph_epsilon": 0.0, "density_filter": "mls", "filter_interval": 30,
+                         "boundary": "mdbc", "wall_layers": 6},
             "turbulence": {"model": "mixing-length", "kappa": 0.41, "lambda": 0.09},
             "bed": {"drag": True, "sphere_diameter": SPHERE_DIAMETER, "roughness_height": round(hd, 9), "drag_coefficient": 0.8, "unit_width": UNIT_WIDTH, "datum_below_top": DATUM_BELOW_TOP},
             "initial": {"velocity": U},

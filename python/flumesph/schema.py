@@ -81,6 +81,8 @@ FIELDS: tuple[Field, ...] = (
     F("numerics.verlet_interval", "int", 50, "steps", "Verlet: steps between corrective (first-order) steps (SPHysics: 50).", low=1, high=1_000_000),
     F("numerics.cfl", "float", 0.15, "-", "CFL number of the variable time step.", low=0.0, low_open=True, high=1.0),
     F("numerics.xsph_epsilon", "float", 0.0, "-", "XSPH ε (0: off, as in the paper).", low=0.0, high=1.0),
+    F("numerics.shifting", "float", 0.0, "-", "Particle shifting coefficient A (Lind et al. 2012 in the form of Skillen et al. 2013, as DualSPHysics: each step a fluid particle also moves by −A h |v| Δt ∇C, towards sparser particles, and its velocity follows the field it moves through). 0: off, as in the paper; DualSPHysics uses 2.", low=0.0, high=10.0),
+    F("numerics.shifting_surface", "float", 1.9, "-", "Particles whose ∇·r is below this (2 inside the fluid in 2D, about 1 at the free surface) are not shifted (DualSPHysics' ShiftTFS). 1.9 keeps the band whose kernel the surface truncates unshifted: with DualSPHysics' 1.5 the surface of a 30 s flume run rose by 6.5 mm.", low=0.0, high=2.0),
     F("numerics.viscosity", "choice", "laminar", "", "Viscous term: Lo & Shao laminar (ν₀) or Monaghan artificial (α).", choices=("laminar", "artificial")),
     F("numerics.artificial_alpha", "float", 0.1, "-", "Artificial viscosity α (with numerics.viscosity = \"artificial\").", low=0.0, high=10.0),
     F("numerics.density_filter", "choice", "mls", "", "Density re-initialisation filter.", choices=("mls", "shepard", "none")),

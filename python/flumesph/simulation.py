@@ -62,6 +62,8 @@ def core_config(case: Case) -> dict[str, Any]:
             "resolution_independent": case["bed.drag_form"] == "resolution-independent",
         },
         "xsph_epsilon": case["numerics.xsph_epsilon"],
+        "shifting": case["numerics.shifting"],
+        "shifting_surface": case["numerics.shifting_surface"],
         "density_filter": case["numerics.density_filter"],
         "filter_interval": case["numerics.filter_interval"],
         "density_diffusion": case["numerics.density_diffusion"],

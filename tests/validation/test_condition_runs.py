@@ -17,7 +17,8 @@ def coarse_condition_1(**overrides):
 def test_coarse_condition_1_holds_the_column_velocity():
     """Started from the column profile, the depth-averaged velocity may move only as fast as
     the flow's weight allows: |dU/dt| ≤ g S₀ ≈ 0.04 m/s², i.e. ≤ 0.4 % of U over these
-    steps, plus ≈ 0.3 % of start-up pressure waves. Measured: −0.14 %. A band of ±0.75 %
+    steps, plus ≈ 0.3 % of start-up pressure waves. Measured: −0.08 % over the preset's mdbc bed
+    (−0.12 % over the paper's DBC with 2 layers). A band of ±0.75 %
     fails on a blow-up, a broken initial profile or forces beyond the weight of the water."""
     case = coarse_condition_1()
     u_col = solve_case(case).depth_averaged_velocity_ms
@@ -73,6 +74,28 @@ def test_density_diffusion_follows_the_paper_settings():
     (docs/numerics.md): this checks the term, not a recommended setting."""
     diffusion = {"numerics.density_diffusion": "fourtakas", "numerics.density_filter": "none", "numerics.integrator": "verlet"}
     lever_against_paper(diffusion, rel_u=1e-3, abs_surface=5e-6)
+
+
+def test_particle_shifting_reaches_the_core_and_holds_the_column_velocity():
+    """The ordered profile (docs/numerics.md, "Particle order"): mdbc bed, Wendland C2 and
+    particle shifting. Over these steps it must hold the column velocity like the paper's
+    settings (band as in test_coarse_condition_1_holds_the_column_velocity), and the shift
+    must act: the same run with numerics.shifting = 0 ends with other positions. Measured:
+    U −0.07 % (no shifting) and +0.12 % (shifting) of the column's, positions up to 0.21 mm
+    apart; asserted > 1 µm, far above rounding and far below what was measured."""
+    ordered = {"numerics.boundary": "mdbc", "numerics.wall_layers": 6, "numerics.kernel": "wendland-c2", "numerics.integrator": "verlet"}
+    x = {}
+    for a in (0.0, 2.0):
+        case = coarse_condition_1(**ordered, **{"numerics.shifting": a})
+        sim = Simulation(case)
+        sim._solver.step(STEPS)
+        p = sim.particles()
+        order = np.argsort(p["id"])
+        x[a] = p["x"][order]
+        u, surface = sim.statistics.measure(p)
+    assert abs(u / solve_case(case).depth_averaged_velocity_ms - 1) < 0.0075
+    assert surface == pytest.approx(case["domain.depth"] - 0.001, abs=0.0015)
+    assert np.abs(x[2.0] - x[0.0]).max() > 1e-6
 
 
 def test_bed_drag_slows_the_flow():

@@ -175,6 +175,10 @@ fn default_diffusion_delta() -> Real {
     0.1
 }
 
+fn default_shifting_surface() -> Real {
+    1.9
+}
+
 fn default_true() -> bool {
     true
 }
@@ -224,6 +228,12 @@ pub struct SolverConfig {
     pub bed_drag: BedDragConfig,
     /// XSPH ε (0 disables).
     pub xsph_epsilon: Real,
+    /// Particle shifting coefficient A (shifting.rs; 0 disables, DualSPHysics uses 2).
+    #[serde(default)]
+    pub shifting: Real,
+    /// ∇·r below which a particle counts as free surface and is not shifted.
+    #[serde(default = "default_shifting_surface")]
+    pub shifting_surface: Real,
     pub density_filter: FilterKind,
     /// Steps between density filter applications.
     pub filter_interval: u32,
@@ -297,6 +307,8 @@ impl SolverConfig {
             },
             bed_drag: BedDragConfig::default(),
             xsph_epsilon: 0.0,
+            shifting: 0.0,
+            shifting_surface: 1.9,
             density_filter: FilterKind::None,
             filter_interval: 30,
             density_diffusion: DiffusionKind::None,
@@ -357,6 +369,18 @@ impl SolverConfig {
             return Err(CoreError::config(
                 "numerics.filter_interval",
                 "must be ≥ 1 step",
+            ));
+        }
+        if !(self.shifting.is_finite() && self.shifting >= 0.0) {
+            return Err(CoreError::config(
+                "numerics.shifting",
+                format!("must be a number ≥ 0 (0: off; DualSPHysics uses 2), got {}", self.shifting),
+            ));
+        }
+        if !(self.shifting_surface >= 0.0 && self.shifting_surface <= 2.0) {
+            return Err(CoreError::config(
+                "numerics.shifting_surface",
+                format!("must be in [0, 2] (∇·r is 2 inside the fluid in 2D), got {}", self.shifting_surface),
             ));
         }
         if !(self.diffusion_delta.is_finite() && self.diffusion_delta >= 0.0) {

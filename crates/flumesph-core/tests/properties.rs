@@ -207,7 +207,10 @@ fn neighbour_list_matches_all_pairs_reference() {
     // The Verlet-list evaluation against the O(N²) sum over every particle: the same
     // terms, so only summation order differs: agree to 1e-12 relative.
     let dx = 1.0e-3;
-    let c = config_all_terms(dx, KernelKind::WendlandC2);
+    let mut c = config_all_terms(dx, KernelKind::WendlandC2);
+    // with particle shifting (its ∇C sum and its velocity terms); the patch's edges are free
+    // surface (∇·r < 1.5, not shifted), its interior is shifted
+    c.shifting = 2.0;
     let mut s = Solver::new(c.clone(), random_patch(12, 10, dx, 3)).unwrap();
     for _ in 0..5 {
         s.step().unwrap();
@@ -245,6 +248,8 @@ fn neighbour_list_matches_all_pairs_reference() {
             (r.ay, q.ay),
             (r.drho, q.drho),
             (r.grad[1], q.grad[1]),
+            (r.vx, q.vx),
+            (r.vy, q.vy),
         ] {
             assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "{a} vs {b}");
         }
@@ -369,12 +374,31 @@ fn mixed_precision_matches_the_f64_reference() {
                 eprintln!("{kind:?} periodic={periodic} {name}: max error {worst:.2e} of rms");
                 assert!(worst < 1e-5, "{kind:?} periodic={periodic} {name}: max error {worst:.2e} of rms");
             }
-            // dr/dt stays the f64 velocity exactly (no XSPH here).
+            // dr/dt stays the f64 velocity exactly (no XSPH, no shifting here).
             for (k, r) in r32.iter().enumerate() {
                 if p.kind[k] == ParticleKind::Fluid {
                     assert_eq!(r.vx, p.u[k]);
                 }
             }
+            // With particle shifting, its velocity (dr/dt − v) and the velocity correction
+            // follow the f64 loop to the same accuracy.
+            let mut ps = params;
+            ps.shift_ah = 2.0 * c.h;
+            let (mut s64, mut s32) = (Vec::new(), Vec::new());
+            forces::evaluate(&ps, &list, &d64[..], &mut s64);
+            forces::evaluate(&ps, &list, &d32, &mut s32);
+            let shifted = s64.iter().zip(&p.u).filter(|(r, u)| r.vx != **u).count();
+            assert!(shifted > p.len() / 4, "only {shifted} of {} particles shifted", p.len());
+            let fields: [(&str, fn(&forces::Rates) -> Real); 2] = [("vy", |r| r.vy), ("ax", |r| r.ax)];
+            for (name, get) in fields {
+                let scale = rms(s64.iter().map(get));
+                let worst = s64.iter().zip(&s32).map(|(a, b)| (get(a) - get(b)).abs()).fold(0.0, Real::max) / scale;
+                eprintln!("{kind:?} periodic={periodic} shifted {name}: max error {worst:.2e} of rms");
+                assert!(worst < 1e-5, "{kind:?} periodic={periodic} shifted {name}: max error {worst:.2e} of rms");
+            }
+            let dvx = s64.iter().zip(&s32).zip(&p.u).map(|((a, b), u)| ((a.vx - u) - (b.vx - u)).abs()).fold(0.0, Real::max);
+            let sx = rms(s64.iter().zip(&p.u).map(|(a, u)| a.vx - u));
+            assert!(dvx < 1e-5 * sx, "shift vx: {dvx:.2e} of rms {sx:.2e}");
         }
     }
 }
@@ -406,4 +430,69 @@ fn verlet_follows_the_predictor_corrector_on_a_flume() {
     eprintln!("max |du| = {du:.3e} m/s, mean u {} vs {}", mean(pc), mean(vt));
     assert!(du < 1e-5, "max |du| = {du}");
     assert!((mean(pc) - mean(vt)).abs() < 1e-6, "{} vs {}", mean(pc), mean(vt));
+}
+
+/// Standard deviation of the nearest-neighbour distance (in Δx) of the particles whose
+/// whole support lies inside the patch (x periodic with period `period`, y in [y_lo, y_hi]).
+fn nearest_neighbour_spread(p: &Particles, dx: Real, period: Real, y_lo: Real, y_hi: Real) -> Real {
+    let n = p.len();
+    let mut d = Vec::new();
+    for a in 0..n {
+        if p.y[a] < y_lo || p.y[a] > y_hi {
+            continue;
+        }
+        let mut best = Real::INFINITY;
+        for b in 0..n {
+            if a != b {
+                let mut ddx = (p.x[a] - p.x[b]).abs();
+                ddx = ddx.min(period - ddx);
+                best = best.min(ddx.hypot(p.y[a] - p.y[b]));
+            }
+        }
+        d.push(best / dx);
+    }
+    let mean = d.iter().sum::<Real>() / d.len() as Real;
+    (d.iter().map(|x| (x - mean).powi(2)).sum::<Real>() / d.len() as Real).sqrt()
+}
+
+#[test]
+fn shifting_restores_a_disordered_patch() {
+    // A periodic strip, 16 rows deep with free surfaces above and below, no gravity, moving
+    // at a uniform 0.2 m/s (the shift scales with |v|), the lattice jittered by ±0.4 Δx, at
+    // ρ₀ (no pressure to rearrange it). Without shifting the patch just translates; particle
+    // shifting (A = 2) moves the particles down ∇C towards a uniform distribution. Measured
+    // over 1500 steps (17 ms): the spread of the nearest-neighbour distance in the interior
+    // stays 0.177 Δx without and falls to 0.057 Δx with shifting (0.101 after 400 steps).
+    // Asserted: with shifting below half of without.
+    let dx = 1.0e-3;
+    let (nx, ny) = (24, 16);
+    let mut spread = Vec::new();
+    for a in [0.0, 2.0] {
+        let mut c = SolverConfig::with_dx(dx);
+        c.kernel = KernelKind::WendlandC2;
+        c.tensile_correction = false;
+        c.gravity = [0.0, 0.0];
+        c.c0 = 20.0;
+        c.threads = 1;
+        c.periodic_length = Some(nx as Real * dx);
+        c.shifting = a;
+        let mut rng = Lcg(5);
+        let mut p = Particles::default();
+        for j in 0..ny {
+            for i in 0..nx {
+                let x = (i as Real + 0.5 + 0.8 * (rng.next() - 0.5)) * dx;
+                let y = (j as Real + 0.5 + 0.8 * (rng.next() - 0.5)) * dx;
+                p.push(x.rem_euclid(nx as Real * dx), y, 0.2, 0.0, 1000.0, 1000.0 * dx * dx, ParticleKind::Fluid);
+            }
+        }
+        let before = nearest_neighbour_spread(&p, dx, nx as Real * dx, 4.0 * dx, (ny as Real - 4.0) * dx);
+        let mut s = Solver::new(c, p).unwrap();
+        for _ in 0..1500 {
+            s.step().unwrap();
+        }
+        let after = nearest_neighbour_spread(&s.particles, dx, nx as Real * dx, 4.0 * dx, (ny as Real - 4.0) * dx);
+        eprintln!("A = {a}: nearest-neighbour spread {before:.3} → {after:.3} Δx after {:.2e} s", s.time);
+        spread.push(after);
+    }
+    assert!(spread[1] < 0.5 * spread[0], "spread with shifting {} vs without {}", spread[1], spread[0]);
 }

@@ -23,7 +23,7 @@ use crate::kernel::{Kernel, Shape};
 use crate::lane::Lane;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
-use crate::{bed, tensile, viscosity, xsph, Real};
+use crate::{bed, shifting, tensile, viscosity, xsph, Real};
 
 /// What the neighbour side of a pair needs, packed so one gather loads it all.
 /// The first eight fields (one 64-byte cache line with the alignment) are all that the
@@ -115,6 +115,9 @@ pub struct PairParams {
     pub inv_w_dx: Real,
     pub sps: bool,
     pub xsph_epsilon: Real,
+    /// Particle shifting: A·h (m; 0: off) and the free-surface ∇·r threshold (shifting.rs).
+    pub shift_ah: Real,
+    pub shift_surface: Real,
     pub gravity: [Real; 2],
     pub body_force: [Real; 2],
     pub drag: Option<DragParams>,
@@ -172,6 +175,8 @@ impl PairParams {
             inv_w_dx: 1.0 / kernel.w(config.dx),
             sps: config.turbulence != TurbulenceKind::None,
             xsph_epsilon: config.xsph_epsilon,
+            shift_ah: config.shifting * config.h,
+            shift_surface: config.shifting_surface,
             gravity: config.gravity,
             body_force: config.body_force,
             drag,
@@ -356,6 +361,7 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
     let (mut xs_u, mut xs_v) = (0.0, 0.0);
     let mut grad = [0.0; 4];
     let mut div_r = 0.0;
+    let mut grad_c = [0.0; 2];
     let mut mu_max: Real = 0.0;
     let lam = 4.0 * p.nu0;
     for &b in nbrs {
@@ -420,6 +426,8 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
         grad[2] -= vdv * fdx;
         grad[3] -= vdv * fdy;
         div_r -= nb.vol * r2 * f;
+        grad_c[0] += nb.vol * fdx;
+        grad_c[1] += nb.vol * fdy;
 
         mu_max = mu_max.max((p.h * v_dot_r * inv_r2eta).abs());
 
@@ -434,7 +442,11 @@ fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, 
     if let Some(d) = p.drag {
         ax += bed::drag::acceleration(a.y, a.u, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
     }
-    Rates { ax, ay, drho, vx: a.u + xs_u, vy: a.v + xs_v, grad, div_r, mu_max }
+    let mut out = Rates { ax, ay, drho, vx: a.u + xs_u, vy: a.v + xs_v, grad, div_r, mu_max };
+    if p.shift_ah > 0.0 {
+        shifting::apply(p.shift_ah, p.shift_surface, a.u, a.v, grad_c, &mut out);
+    }
+    out
 }
 
 
@@ -490,6 +502,7 @@ pub(crate) struct Centre<F: Lane> {
     diff: F,
     hyd: F,
     xsph: bool,
+    shift: bool,
 }
 
 impl<F: Lane> Centre<F> {
@@ -523,6 +536,7 @@ impl<F: Lane> Centre<F> {
             diff: k(p.diffusion),
             hyd: k(p.diffusion_hyd),
             xsph: p.xsph_epsilon > 0.0,
+            shift: p.shift_ah > 0.0,
         }
     }
 }
@@ -538,12 +552,14 @@ pub(crate) struct Acc<F: Lane, const L: usize> {
     mu_max: [F; L],
     xs_u: [F; L],
     xs_v: [F; L],
+    /// ∇C for particle shifting.
+    gc: [[F; L]; 2],
 }
 
 impl<F: Lane, const L: usize> Acc<F, L> {
     pub fn new() -> Self {
         let z = [F::ZERO; L];
-        Acc { ax: z, ay: z, drho: z, g: [z; 4], div_r: z, mu_max: z, xs_u: z, xs_v: z }
+        Acc { ax: z, ay: z, drho: z, g: [z; 4], div_r: z, mu_max: z, xs_u: z, xs_v: z, gc: [z; 2] }
     }
 
     /// The lanes summed (in f64) into the rates of particle a at (y_a, u_a, v_a).
@@ -562,6 +578,9 @@ impl<F: Lane, const L: usize> Acc<F, L> {
         };
         if let Some(d) = p.drag {
             out.ax += bed::drag::acceleration(ya, ua, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
+        }
+        if p.shift_ah > 0.0 {
+            shifting::apply(p.shift_ah, p.shift_surface, ua, va, [sum(&self.gc[0]), sum(&self.gc[1])], &mut out);
         }
         out
     }
@@ -647,6 +666,10 @@ fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bo
     acc.g[2][k] = (-vdv).mul_add(fdx, acc.g[2][k]);
     acc.g[3][k] = (-vdv).mul_add(fdy, acc.g[3][k]);
     acc.div_r[k] -= blk.vol[k] * r2 * f;
+    if a.shift {
+        acc.gc[0][k] = blk.vol[k].mul_add(fdx, acc.gc[0][k]);
+        acc.gc[1][k] = blk.vol[k].mul_add(fdy, acc.gc[1][k]);
+    }
     let mu = (a.h * v_dot_r * inv_r2eta).abs();
     acc.mu_max[k] = acc.mu_max[k].max(if inside { mu } else { F::ZERO });
     if a.xsph {
@@ -735,7 +758,9 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let (mut g0, mut g1, mut g2, mut g3) = (z, z, z, z);
     let (mut div_r, mut mu_max) = (z, z);
     let (mut xs_u, mut xs_v) = (z, z);
+    let (mut gcx, mut gcy) = (z, z);
     let xsph = p.xsph_epsilon > 0.0;
+    let shift = p.shift_ah > 0.0;
     let (period, half_period) = match p.periodic.length {
         Some(l) => (l, 0.5 * l),
         None => (0.0, Real::INFINITY),
@@ -826,6 +851,10 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             g2[k] = (-vdv).mul_add(fdx, g2[k]);
             g3[k] = (-vdv).mul_add(fdy, g3[k]);
             div_r[k] -= blk.vol[k] * r2 * f;
+            if shift {
+                gcx[k] = blk.vol[k].mul_add(fdx, gcx[k]);
+                gcy[k] = blk.vol[k].mul_add(fdy, gcy[k]);
+            }
             let mu = (p.h * v_dot_r * inv_r2eta).abs();
             mu_max[k] = mu_max[k].max(if inside { mu } else { 0.0 });
             if xsph {
@@ -848,6 +877,9 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     };
     if let Some(d) = p.drag {
         out.ax += bed::drag::acceleration(a.y, a.u, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
+    }
+    if shift {
+        shifting::apply(p.shift_ah, p.shift_surface, a.u, a.v, [sum(gcx), sum(gcy)], &mut out);
     }
     out
 }

@@ -1,0 +1,52 @@
+//! Particle shifting (Lind et al. 2012, J. Comput. Phys. 231, 1499-1523; the form of Skillen
+//! et al. 2013, Comput. Methods Appl. Mech. Eng. 265, 163-173, as DualSPHysics has it):
+//! each step a fluid particle also moves by δr_a = −A h |v_a| Δt ∇C_a, with
+//! ∇C_a = Σ_b V_b ∇_a W_ab (over fluid and wall neighbours), towards where particles are
+//! sparser. It keeps the particle distribution near-uniform as a shear flow strains it.
+//! Here the shift is a velocity added to dr/dt, u_s = −A h |v_a| ∇C_a (Δt cancels), and the
+//! particle's velocity follows the field it moves through, dv_a/dt += (u_s·∇) v_a (first
+//! order Taylor correction with the pair loop's own ∇v), so that shifting does not carry
+//! momentum across the shear on its own. Near the free surface ∇C points into the fluid
+//! and the shift would push particles out: particles with ∇·r below `surface` (2 inside
+//! the fluid in 2D, ≈ 1 at the surface) are not shifted (DualSPHysics' ShiftTFS). Default
+//! 1.9, not DualSPHysics' 1.5: in a 30 s flume run (condition 1, 3 mm) 1.5 let the rows just
+//! below the surface push into it and the surface rose by 6.5 mm; 1.9 leaves the band whose
+//! kernel the surface truncates unshifted, and the surface held (docs/numerics.md).
+//! A = 0 (the default and the paper's) leaves everything as it was.
+use crate::forces::Rates;
+use crate::Real;
+
+/// Adds the shift of one fluid particle (velocity (u, v), ∇C = `grad_c`) to its rates.
+/// `a_h` is A·h (m).
+#[inline(always)]
+pub fn apply(a_h: Real, surface: Real, u: Real, v: Real, grad_c: [Real; 2], rates: &mut Rates) {
+    if rates.div_r < surface {
+        return;
+    }
+    let s = -a_h * (u * u + v * v).sqrt();
+    let (sx, sy) = (s * grad_c[0], s * grad_c[1]);
+    rates.vx += sx;
+    rates.vy += sy;
+    rates.ax += sx * rates.grad[0] + sy * rates.grad[1];
+    rates.ay += sx * rates.grad[2] + sy * rates.grad[3];
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shift_moves_down_the_concentration_gradient_and_corrects_the_velocity() {
+        // A particle at 0.3 m/s, ∇C = (0, 40) m⁻¹ (crowded above), A h = 2 · 1.5 mm:
+        // u_s = −0.003 · 0.3 · (0, 40) = (0, −0.036) m/s; in a shear du/dy = 10 s⁻¹ its
+        // velocity follows: du/dt += u_s,y ∂u/∂y = −0.36 m/s².
+        let mut r = Rates { vx: 0.3, div_r: 2.0, grad: [0.0, 10.0, 0.0, 0.0], ..Rates::default() };
+        apply(0.003, 1.5, 0.3, 0.0, [0.0, 40.0], &mut r);
+        assert!((r.vy + 0.036).abs() < 1e-15 && r.vx == 0.3);
+        assert!((r.ax + 0.36).abs() < 1e-12 && r.ay == 0.0);
+        // at the free surface: nothing
+        let mut s = Rates { vx: 0.3, div_r: 1.2, grad: [0.0, 10.0, 0.0, 0.0], ..Rates::default() };
+        apply(0.003, 1.5, 0.3, 0.0, [0.0, 40.0], &mut s);
+        assert_eq!((s.vx, s.vy, s.ax), (0.3, 0.0, 0.0));
+    }
+}

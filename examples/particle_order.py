@@ -1,0 +1,41 @@
+"""How ordered the fluid particles of a flume run are, snapshot by snapshot.
+
+For the interior fluid particles (y > 3 Δx above the bed line and more than 3 Δx below the
+99th percentile of the fluid's height) it prints
+the fraction whose nearest neighbour is closer than 0.7 Δx ("paired": on the initial lattice
+every nearest neighbour is at 1 Δx) and the standard deviation of the nearest-neighbour
+distance in Δx (0 on the lattice). Periodic in x with the run's period. Reads the run's
+case.toml and snapshots/particles_*.vtp only.
+
+Usage: python examples/particle_order.py RUN_DIR [RUN_DIR ...] [--every K]  (every K-th snapshot, default 3)
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from flumesph import Case
+from flumesph.output import read_vtp
+
+args = sys.argv[1:]
+every = 3
+if "--every" in args:
+    k = args.index("--every")
+    every = int(args[k + 1])
+    del args[k : k + 2]
+for run in map(Path, args):
+    case = Case.from_toml(run / "case.toml")
+    dx = case["numerics.dx"]
+    period = round(case["domain.length"] / dx) * dx
+    cells = []
+    for snap in sorted((run / "snapshots").glob("particles_*.vtp"))[::every]:
+        s = read_vtp(snap)
+        fluid = s["is_wall"] == 0
+        x, y = np.mod(s["points"][fluid, 0], period), s["points"][fluid, 1]
+        pts = np.c_[x, y - y.min()]
+        d, _ = cKDTree(pts, boxsize=[period, 1e9]).query(pts, k=2)
+        nn = d[:, 1] / dx
+        inner = (y > 3 * dx) & (y < np.percentile(y, 99) - 3 * dx)
+        cells.append(f"{s['time']:.0f} s: {(nn[inner] < 0.7).mean():.2f}/{nn[inner].std():.3f}")
+    print(f"{run}: paired fraction / nearest-neighbour spread (Δx) at " + ", ".join(cells))
