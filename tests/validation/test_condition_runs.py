@@ -120,6 +120,27 @@ def test_condition_reproduces_table1_velocity(n):
     assert abs(s["velocity_error_pct"]) < 5.0, s
 
 
+@pytest.mark.slow
+def test_ordered_numerics_reproduce_the_column_model(tmp_path):
+    """With the bed friction (mdbc) and the particle disorder (Wendland C2 + shifting) removed,
+    the SPH carries the stress through its closure and lands on its own 1D column model
+    (docs/validation.md, "Particle order"). Condition 1, 3 mm, c₀ 30 m/s, 30 s from the column
+    start, window 15-30 s: measured (that run in mixed precision, runs/mdbc/queue_s6e.sh) U
+    −1.3 % from the column's (0.293 vs 0.297 m/s; the cubic spline lands 26 % below its
+    column), modelled stress within 2.4 % RMS of the linear law. Asserted: U
+    within 5 % of the column and the stress within 10 % (about 15 min on one core)."""
+    case = Case.preset("condition-1").with_overrides({
+        "numerics.dx": 0.003, "initial.velocity": "column", "time.t_end": 30.0, "statistics.start": 15.0,
+        "bed.drag_form": "resolution-independent", "fluid.sound_speed": 30.0, "numerics.integrator": "verlet",
+        "numerics.kernel": "wendland-c2", "numerics.shifting": 2.0})
+    from flumesph.validation import condition_row
+
+    Simulation(case, out=tmp_path / "run").run(progress=False)
+    row = condition_row(tmp_path / "run")
+    assert abs(row["sph_u_ms"] / row["column_u_ms"] - 1) < 0.05, row
+    assert row["tau_linear_rms_pct"] < 10.0, row
+
+
 def test_mdbc_takes_less_momentum_than_the_dbc_bed():
     """The modified DBC exists to remove the DBC bed's numerical friction (numerics.md, "Wall
     treatment"; examples/wall_force.py measured 1.8 Pa of wall force under DBC and 0.2 Pa

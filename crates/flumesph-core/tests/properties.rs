@@ -476,6 +476,10 @@ fn shifting_restores_a_disordered_patch() {
         c.threads = 1;
         c.periodic_length = Some(nx as Real * dx);
         c.shifting = a;
+        // A jitter this strong scatters ∇·r in the interior, and with the default surface
+        // threshold 1.9 part of the interior is not shifted at first (the assertion below
+        // failed with it); this test is about the shift, not the threshold
+        c.shifting_surface = 1.5;
         let mut rng = Lcg(5);
         let mut p = Particles::default();
         for j in 0..ny {
