@@ -20,7 +20,7 @@ build: setup
 
 # The main job: laboratory condition 1 at a coarse Δx = 3 mm (with the resolution-independent
 # drag, equal to the paper's at 1.5 mm), started from the 1D column profile, 4 s of flow
-# (about 3.5 min here), then its report.
+# (about 5 min here, on the presets' mdbc bed), then its report.
 run: build
 	$(VENV)/bin/flumesph run condition-1 --out runs/condition-1-quick --force --set numerics.dx=0.003 \
 		--set bed.drag_form=resolution-independent \
