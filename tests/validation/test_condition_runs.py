@@ -77,13 +77,13 @@ def test_density_diffusion_follows_the_paper_settings():
 
 
 def test_particle_shifting_reaches_the_core_and_holds_the_column_velocity():
-    """The ordered profile (docs/numerics.md, "Particle order"): mdbc bed, Wendland C2 and
-    particle shifting. Over these steps it must hold the column velocity like the paper's
+    """The ordered profile (docs/numerics.md, "Particle order"): the presets' mdbc bed,
+    Wendland C2 and particle shifting. Over these steps it must hold the column velocity like the paper's
     settings (band as in test_coarse_condition_1_holds_the_column_velocity), and the shift
     must act: the same run with numerics.shifting = 0 ends with other positions. Measured:
     U −0.07 % (no shifting) and +0.12 % (shifting) of the column's, positions up to 0.21 mm
     apart; asserted > 1 µm, far above rounding and far below what was measured."""
-    ordered = {"numerics.boundary": "mdbc", "numerics.wall_layers": 6, "numerics.kernel": "wendland-c2", "numerics.integrator": "verlet"}
+    ordered = {"numerics.kernel": "wendland-c2", "numerics.integrator": "verlet"}
     x = {}
     for a in (0.0, 2.0):
         case = coarse_condition_1(**ordered, **{"numerics.shifting": a})
