@@ -1,4 +1,5 @@
-//! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS [f64|mixed]`.
+//! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS [f64|mixed] [dbc|mdbc]`
+//! (dbc: the paper's 2 wall layers; mdbc: the modified DBC on 6, as the condition presets).
 use flumesph_core::config::{FilterKind, TurbulenceKind};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{Solver, SolverConfig};
@@ -12,13 +13,17 @@ fn main() {
     if args.get(3).map(String::as_str) == Some("mixed") {
         c.precision = flumesph_core::config::Precision::Mixed;
     }
+    let mdbc = args.get(4).map(String::as_str) == Some("mdbc");
+    if mdbc {
+        c.boundary = flumesph_core::config::BoundaryKind::Modified;
+    }
     c.turbulence = TurbulenceKind::Smagorinsky;
     c.density_filter = FilterKind::Mls;
     c.filter_interval = 30;
     let theta = 0.004f64.atan();
     c.gravity = [9.81 * theta.sin(), -9.81 * theta.cos()];
     let spec = GeometrySpec::Flume { length: 0.2, depth: 0.046 };
-    let mut s = Solver::from_geometry(c, &spec, 2, &InitialVelocity::Uniform { u: 0.28 }).unwrap();
+    let mut s = Solver::from_geometry(c, &spec, if mdbc { 6 } else { 2 }, &InitialVelocity::Uniform { u: 0.28 }).unwrap();
     for _ in 0..20 {
         s.step().unwrap();
     }

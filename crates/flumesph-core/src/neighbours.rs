@@ -252,6 +252,9 @@ pub struct NeighbourList {
     pub x_built: Vec<Real>,
     pub y_built: Vec<Real>,
     pub builds: u64,
+    /// Give wall particles empty lists. Their lists serve only their continuity sum, which
+    /// the modified DBC does not use (it sets wall densities from the fluid).
+    pub skip_wall_lists: bool,
     order: Vec<u32>,
     cells: Vec<u32>,
     scratch: Vec<Real>,
@@ -287,6 +290,7 @@ impl NeighbourList {
         let grid = &self.grid;
         let r2max = self.radius * self.radius;
         let (x, y, kind) = (&particles.x, &particles.y, &particles.kind);
+        let skip_walls = self.skip_wall_lists;
         self.chunks
             .par_iter_mut()
             .enumerate()
@@ -300,6 +304,10 @@ impl NeighbourList {
                 for a in start..end {
                     let (cx, cy) = grid.cell_xy(x[a], y[a]);
                     let a_is_wall = kind[a] == ParticleKind::Wall;
+                    if a_is_wall && skip_walls {
+                        chunk.offsets.push(chunk.neighbours.len() as u32);
+                        continue;
+                    }
                     grid.for_each_neighbour_cell(cx, cy, |range| {
                         for b in range {
                             if b == a || (a_is_wall && kind[b] == ParticleKind::Wall) {

@@ -263,6 +263,7 @@ impl Solver {
 
     fn rebuild(&mut self) {
         let t = Instant::now();
+        self.list.skip_wall_lists = self.config.boundary != BoundaryKind::Dynamic;
         self.list.rebuild(
             &mut self.particles,
             self.config.support(),

@@ -500,3 +500,38 @@ fn shifting_restores_a_disordered_patch() {
     }
     assert!(spread[1] < 0.5 * spread[0], "spread with shifting {} vs without {}", spread[1], spread[0]);
 }
+
+#[test]
+fn skipped_wall_lists_leave_the_fluid_lists_alone() {
+    // Under the modified DBC the walls' lists are not built (their continuity sum is unused):
+    // every fluid particle must still list exactly the same neighbours, walls none.
+    let c = SolverConfig::with_dx(1.0e-3);
+    let spec = GeometrySpec::Flume { length: 0.02, depth: 0.01 };
+    let s = Solver::from_geometry(c.clone(), &spec, 6, &InitialVelocity::Uniform { u: 0.1 }).unwrap();
+    let periodic = flumesph_core::neighbours::Periodic { length: s.config.periodic_length };
+    let lists = |skip: bool| {
+        let mut p = s.particles.clone();
+        let mut list = flumesph_core::neighbours::NeighbourList::default();
+        list.skip_wall_lists = skip;
+        list.rebuild(&mut p, c.support(), c.neighbour_skin, periodic);
+        let per: Vec<Vec<u32>> = (0..p.len())
+            .map(|a| {
+                let chunk = &list.chunks[a / flumesph_core::neighbours::CHUNK];
+                chunk.of(a - chunk.start).to_vec()
+            })
+            .collect();
+        (p.kind.clone(), per)
+    };
+    let (kind, all) = lists(false);
+    let (_, skipped) = lists(true);
+    let mut wall_entries = 0;
+    for (a, k) in kind.iter().enumerate() {
+        if *k == ParticleKind::Fluid {
+            assert_eq!(all[a], skipped[a], "fluid particle {a}");
+        } else {
+            wall_entries += all[a].len();
+            assert!(skipped[a].is_empty(), "wall particle {a}");
+        }
+    }
+    assert!(wall_entries > 0, "the walls near the fluid do have lists when built");
+}

@@ -49,6 +49,8 @@ pub struct Scratch {
     ghosts: Vec<(Real, Real)>,
     offsets: Vec<u32>,
     entries: Vec<u32>,
+    /// m/ρ per particle, refreshed every call.
+    vol: Vec<Real>,
 }
 
 impl Scratch {
@@ -111,8 +113,13 @@ pub fn apply(
         s.rebuild(p, planes, periodic, support * (1.0 + skin));
         s.built = Some(builds);
     }
+    let inv_h = 1.0 / h;
     let hydrostatic_gradient = eos.rho0 * g_y / (eos.c0 * eos.c0);
     let pp = &*p;
+    // m/ρ of every particle once (each fluid particle is a candidate of ~35 ghosts).
+    s.vol.resize(pp.len(), 0.0);
+    s.vol.par_iter_mut().zip(&pp.mass).zip(&pp.rho).for_each(|((v, &m), &rho)| *v = m / rho);
+    let vols = &s.vol;
     let (offsets, entries) = (&s.offsets, &s.entries);
     let densities: Vec<Real> = (0..s.walls.len())
         .into_par_iter()
@@ -131,8 +138,8 @@ pub fn apply(
                     continue;
                 }
                 let w = kernel.w(r2.sqrt());
-                let vol = pp.mass[f] / pp.rho[f];
-                sums.add(pp.mass[f], vol, dx, dy, w, h);
+                let vol = vols[f];
+                sums.add(pp.mass[f], vol, dx, dy, w, inv_h);
                 vw_sum += vol * w;
             }
             if vw_sum <= 0.0 {
@@ -175,7 +182,7 @@ mod tests {
                     continue;
                 }
                 let vol = dx * dx;
-                s.add(rho_at(x, y) * vol, vol, ddx, ddy, k.w(r), h);
+                s.add(rho_at(x, y) * vol, vol, ddx, ddy, k.w(r), 1.0 / h);
                 vw += vol * k.w(r);
             }
         }

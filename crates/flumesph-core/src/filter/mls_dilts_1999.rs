@@ -24,9 +24,10 @@ pub struct Sums {
 
 impl Sums {
     #[inline(always)]
-    pub fn add(&mut self, mass: Real, vol: Real, dx: Real, dy: Real, w: Real, h: Real) {
-        let x = dx / h;
-        let y = dy / h;
+    /// Adds neighbour b (mass, volume, r_ab = (dx, dy), W_ab) with `inv_h` = 1/h.
+    pub fn add(&mut self, mass: Real, vol: Real, dx: Real, dy: Real, w: Real, inv_h: Real) {
+        let x = dx * inv_h;
+        let y = dy * inv_h;
         let vw = vol * w;
         self.a[0] += vw;
         self.a[1] += vw * x;
@@ -76,7 +77,7 @@ mod tests {
                 let r = (x * x + y * y).sqrt();
                 let rho = rho_at(x, y);
                 let vol = dx * dx;
-                s.add(rho * vol, vol, -x, -y, k.w(r), h);
+                s.add(rho * vol, vol, -x, -y, k.w(r), 1.0 / h);
             }
         }
         let rho = density(&s).unwrap();

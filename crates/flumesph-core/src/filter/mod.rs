@@ -23,7 +23,7 @@ pub fn apply(
     let n = data.len();
     out.resize(n, 0.0);
     let w0 = params.kernel.w(0.0);
-    let h = params.h;
+    let inv_h = 1.0 / params.h;
     let fallbacks: usize = out
         .par_chunks_mut(crate::neighbours::CHUNK)
         .zip(list.chunks.par_iter())
@@ -37,7 +37,7 @@ pub fn apply(
                     continue;
                 }
                 let mut sums = mls_dilts_1999::Sums::default();
-                sums.add(da.mass, da.vol, 0.0, 0.0, w0, h);
+                sums.add(da.mass, da.vol, 0.0, 0.0, w0, inv_h);
                 for &b in nchunk.of(local) {
                     let nb = &data[b as usize];
                     if nb.is_fluid == 0.0 {
@@ -49,7 +49,7 @@ pub fn apply(
                     if r2 >= params.support2 {
                         continue;
                     }
-                    sums.add(nb.mass, nb.vol, dx, dy, params.kernel.w(r2.sqrt()), h);
+                    sums.add(nb.mass, nb.vol, dx, dy, params.kernel.w(r2.sqrt()), inv_h);
                 }
                 *rho_new = match kind {
                     FilterKind::None => da.rho,

@@ -740,6 +740,39 @@ struct Block64 {
     fluid: [Real; LANES],
 }
 
+/// Fields j, j+1, j+2, j+3 of four neighbours' records, each as four lanes: one 4 × 4
+/// transpose of four 32-byte loads instead of sixteen scalar gathers.
+#[inline(always)]
+fn columns4(nb: &[&NeighbourData; LANES], j: usize) -> [[Real; LANES]; 4] {
+    debug_assert!(j + 4 <= 14);
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    // SAFETY: AVX is enabled at compile time; NeighbourData is repr(C) with 14 Real fields
+    // first, so fields j..j+4 (j ≤ 10) lie inside each record.
+    unsafe {
+        use std::arch::x86_64::*;
+        let row = |k: usize| _mm256_loadu_pd((nb[k] as *const NeighbourData).cast::<Real>().add(j));
+        let (r0, r1, r2, r3) = (row(0), row(1), row(2), row(3));
+        let t0 = _mm256_unpacklo_pd(r0, r1);
+        let t1 = _mm256_unpackhi_pd(r0, r1);
+        let t2 = _mm256_unpacklo_pd(r2, r3);
+        let t3 = _mm256_unpackhi_pd(r2, r3);
+        std::mem::transmute::<[__m256d; 4], [[Real; LANES]; 4]>([
+            _mm256_permute2f128_pd(t0, t2, 0x20),
+            _mm256_permute2f128_pd(t1, t3, 0x20),
+            _mm256_permute2f128_pd(t0, t2, 0x31),
+            _mm256_permute2f128_pd(t1, t3, 0x31),
+        ])
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    {
+        let field = |d: &NeighbourData, m: usize| -> Real {
+            // SAFETY: as above.
+            unsafe { *(d as *const NeighbourData).cast::<Real>().add(m) }
+        };
+        std::array::from_fn(|m| std::array::from_fn(|k| field(nb[k], j + m)))
+    }
+}
+
 /// Same sums as `fluid_particle_scalar`, in blocks of `LANES` neighbours (the summation
 /// order differs, so results agree with it to rounding, and are still independent of the
 /// thread count).
@@ -769,20 +802,23 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let dummy = NeighbourData { x: a.x, y: a.y + 1.0e3, rho: a.rho, c: a.c, ..NeighbourData::default() };
     for chunk in nbrs.chunks(LANES) {
         let nb: [&NeighbourData; LANES] = std::array::from_fn(|k| if k < chunk.len() { &data[chunk[k] as usize] } else { &dummy });
+        let [x, y, u, v] = columns4(&nb, 0);
+        let [rho, mass, p_rho2, vol] = columns4(&nb, 4);
+        let [txx, txy, tyy, fluid] = if SPS || xsph || DIFFUSION { columns4(&nb, 8) } else { [z; 4] };
         let blk = Block64 {
-            x: std::array::from_fn(|k| nb[k].x),
-            y: std::array::from_fn(|k| nb[k].y),
-            u: std::array::from_fn(|k| nb[k].u),
-            v: std::array::from_fn(|k| nb[k].v),
-            rho: std::array::from_fn(|k| nb[k].rho),
-            mass: std::array::from_fn(|k| nb[k].mass),
-            p_rho2: std::array::from_fn(|k| nb[k].p_rho2),
-            vol: std::array::from_fn(|k| nb[k].vol),
+            x,
+            y,
+            u,
+            v,
+            rho,
+            mass,
+            p_rho2,
+            vol,
             c: if ARTIFICIAL { std::array::from_fn(|k| nb[k].c) } else { z },
-            txx: if SPS { std::array::from_fn(|k| nb[k].txx) } else { z },
-            txy: if SPS { std::array::from_fn(|k| nb[k].txy) } else { z },
-            tyy: if SPS { std::array::from_fn(|k| nb[k].tyy) } else { z },
-            fluid: if xsph || DIFFUSION { std::array::from_fn(|k| nb[k].is_fluid) } else { z },
+            txx,
+            txy,
+            tyy,
+            fluid,
         };
         for k in 0..LANES {
             let d0 = a.x - blk.x[k];
