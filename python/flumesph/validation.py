@@ -110,38 +110,57 @@ def markdown(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+# errors against the exact solutions (shared by `flumesph validate` and the test suite) ---------
+def poiseuille_error(sim) -> float:
+    """L2 error / u_max of the fluid's u against the transient Poiseuille series, now."""
+    case = sim.case
+    p = sim.particles()
+    f = ~p["is_wall"]
+    ex = an.poiseuille_series(p["y"][f], sim.time, case["body_force.x"], case["domain.height"], case["fluid.viscosity"])
+    return float(np.sqrt(np.mean((p["u"][f] - ex) ** 2)) / ex.max())
+
+
+def incline_error(sim) -> float:
+    """L2 error / u_max of the fluid's u against the steady laminar incline profile, with the
+    depth as laid out (domain.depth rounded to whole Δx)."""
+    case = sim.case
+    p = sim.particles()
+    f = ~p["is_wall"]
+    H = round(case["domain.depth"] / case["numerics.dx"]) * case["numerics.dx"]
+    ex = an.incline_profile(p["y"][f], case.gravity_vector()[0], case["fluid.viscosity"], H)
+    return float(np.sqrt(np.mean((p["u"][f] - ex) ** 2)) / ex.max())
+
+
+STILL_WATER_DEPTH_M = 0.05
+STILL_WATER_PROBES_Y_M = np.linspace(0.01, 0.04, 7)  # away from the bed (2h = 7.5 mm) and the surface
+
+
+def hydrostatic_error(sim) -> np.ndarray:
+    """|P − ρ₀g(H − y)| / ρ₀g(H − y) at the still-water probes (x = 0.05 m), now."""
+    ys = STILL_WATER_PROBES_Y_M
+    q = sim.probe(np.full_like(ys, 0.05), ys)
+    exact = sim.case["fluid.density"] * 9.81 * (STILL_WATER_DEPTH_M - ys)
+    return np.abs(q["p"] - exact) / exact
+
+
 # the validation set (`flumesph validate`) ------------------------------------------------------
 def _exact_rows(quick: bool) -> list[dict[str, Any]]:
     from .simulation import Simulation
 
     rows = []
-    case = Case.preset("poiseuille")
-    sim = Simulation(case)
-    F, L, nu = case["body_force.x"], case["domain.height"], case["fluid.viscosity"]
+    sim = Simulation(Case.preset("poiseuille"))
     errs = []
     for t in ((0.1, 0.5) if quick else (0.05, 0.1, 0.2, 0.5, 1.0)):
         sim.advance_to(t)
-        p = sim.particles()
-        f = ~p["is_wall"]
-        ex = an.poiseuille_series(p["y"][f], sim.time, F, L, nu)
-        errs.append(float(np.sqrt(np.mean((p["u"][f] - ex) ** 2)) / ex.max()))
+        errs.append(poiseuille_error(sim))
     rows.append({"check": "Poiseuille, L2 error / u_max (max over times)", "measured": "series solution", "simulated": 100 * max(errs), "unit": "%", "target": "< 3", "pass": max(errs) < 0.03})
-    case = Case.preset("incline")
-    sim = Simulation(case)
+    sim = Simulation(Case.preset("incline"))
     sim.advance_to(0.3)
-    p = sim.particles()
-    f = ~p["is_wall"]
-    H = round(case["domain.depth"] / case["numerics.dx"]) * case["numerics.dx"]
-    ex = an.incline_profile(p["y"][f], case.gravity_vector()[0], case["fluid.viscosity"], H)
-    e = float(np.sqrt(np.mean((p["u"][f] - ex) ** 2)) / ex.max())
+    e = incline_error(sim)
     rows.append({"check": "Laminar incline, L2 error / u_max at 0.3 s", "measured": "exact profile", "simulated": 100 * e, "unit": "%", "target": "< 5", "pass": e < 0.05})
-    case = Case.preset("still-water")
-    sim = Simulation(case)
+    sim = Simulation(Case.preset("still-water"))
     sim.advance_to(1.0)
-    ys = np.linspace(0.01, 0.04, 7)
-    q = sim.probe(np.full_like(ys, 0.05), ys)
-    exact = case["fluid.density"] * 9.81 * (0.05 - ys)
-    e = float(np.max(np.abs(q["p"] - exact) / exact))
+    e = float(hydrostatic_error(sim).max())
     rows.append({"check": "Still water, max relative error of P against ρ₀g(H − y) at 1 s", "measured": "hydrostatic", "simulated": 100 * e, "unit": "%", "target": "< 4", "pass": e < 0.04})
     return rows
 

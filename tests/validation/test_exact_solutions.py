@@ -6,6 +6,7 @@ import pytest
 
 from flumesph import Case, Simulation
 from flumesph.analysis import poiseuille_series
+from flumesph.validation import hydrostatic_error, incline_error, poiseuille_error
 
 # The exact solutions are checked with both time integrators where both apply, to the same
 # tolerance: the solutions do not depend on the scheme, so neither may the errors beyond
@@ -24,11 +25,11 @@ def test_poiseuille_matches_the_series_solution(integrator="predictor-corrector"
     errors = {}
     for t in (0.05, 0.1, 0.2, 0.5, 1.0):
         sim.advance_to(t)
+        errors[t] = poiseuille_error(sim)
         p = sim.particles()
         fluid = ~p["is_wall"]
-        exact = poiseuille_series(p["y"][fluid], sim.time, F, L, nu)
-        errors[t] = np.sqrt(np.mean((p["u"][fluid] - exact) ** 2)) / exact.max()
-        assert np.all(np.abs(p["v"][fluid]) < 0.02 * exact.max())
+        u_max = poiseuille_series(p["y"][fluid], sim.time, F, L, nu).max()
+        assert np.all(np.abs(p["v"][fluid]) < 0.02 * u_max)
     # Measured: L2 error / u_max = 1.9-2.3 % at every time (20 particles across, DBC
     # walls of 6 layers; 2 layers give 4.7 %). 3 % is the bound: it fails if the viscous
     # term, the wall treatment or the time integration drift.
@@ -38,20 +39,16 @@ def test_poiseuille_matches_the_series_solution(integrator="predictor-corrector"
 def test_incline_matches_the_laminar_profile(integrator="predictor-corrector"):
     case = preset("incline", integrator)
     sim = Simulation(case)
-    gx = case.gravity_vector()[0]
-    nu = case["fluid.viscosity"]
     H = round(case["domain.depth"] / case["numerics.dx"]) * case["numerics.dx"]
     n0 = sim.n_fluid
     for t in (0.2, 0.3):  # steady after ~5 · 4H²/(π²ν) = 0.16 s
         sim.advance_to(t)
-        p = sim.particles()
-        fluid = ~p["is_wall"]
-        y, u = p["y"][fluid], p["u"][fluid]
-        exact = gx / nu * (H * y - y**2 / 2)
-        err = np.sqrt(np.mean((u - exact) ** 2)) / exact.max()
+        err = incline_error(sim)
         # Measured 2.8-3.6 % (WCSPH pressure noise adds shear stress as the particle rows
         # slide: 4.8 % at c₀ = 5 m/s, 2.7 % at 20 m/s). 5 % bounds it.
         assert err < 0.05, (t, err)
+    p = sim.particles()
+    y = p["y"][~p["is_wall"]]
     assert sim.n_fluid == n0
     # the free surface stays flat: top particles within a fraction of Δx of each other
     top = y > H - case["numerics.dx"]
@@ -69,12 +66,8 @@ def test_still_water_is_hydrostatic(integrator, diffusion):
     case = preset("still-water", integrator).with_overrides(overrides)
     sim = Simulation(case)
     n0 = sim.n_fluid
-    H = 0.05
     sim.advance_to(1.0)
-    ys = np.linspace(0.01, 0.04, 7)  # away from bed (2h = 7.5 mm) and surface
-    q = sim.probe(np.full_like(ys, 0.05), ys)
-    exact = case["fluid.density"] * 9.81 * (H - ys)
-    rel = np.abs(q["p"] - exact) / exact
+    rel = hydrostatic_error(sim)
     # Measured ≤ 2 % after 1 s (0.3-1.6 % at mid depth). "A few per cent": 4 %.
     assert rel.max() < 0.04, rel
     p = sim.particles()
