@@ -209,13 +209,14 @@ pub trait PairData: Sync {
 /// kernel and set of active terms.
 pub type FluidFn<D> = fn(&PairParams, &D, usize, &[u32]) -> Rates;
 
-/// Expands to the monomorphised `$f::<$k, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>` for
+/// Expands to the monomorphised `$f::<$k, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION[, extra…]>` for
 /// the configured terms and kernel of `$p`.
+/// `pick_terms!(f, p; extra, …)` appends further const conditions (the f64 loop's EXTRAS).
 macro_rules! pick_terms {
-    ($f:ident, $p:expr) => {{
+    ($f:ident, $p:expr $(; $extra:expr)*) => {{
         macro_rules! by_terms {
             ($k:ty) => {
-                $crate::forces::pick_consts!($f, $k; ; $p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps, $p.diffusion > 0.0)
+                $crate::forces::pick_consts!($f, $k; ; $p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps, $p.diffusion > 0.0 $(, $extra)*)
             };
         }
         match $p.kernel.kind {
@@ -246,7 +247,7 @@ impl PairData for [NeighbourData] {
         self[a].is_fluid > 0.0
     }
     fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
-        pick_terms!(fluid_particle, p)
+        pick_terms!(fluid_particle, p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
     }
     #[inline(always)]
     fn wall(&self, p: &PairParams, a: usize, nbrs: &[u32]) -> Rates {
@@ -777,7 +778,7 @@ fn columns4(nb: &[&NeighbourData; LANES], j: usize) -> [[Real; LANES]; 4] {
 /// order differs, so results agree with it to rounding, and are still independent of the
 /// thread count).
 #[inline(always)]
-fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
+fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
     p: &PairParams,
     data: &[NeighbourData],
     a: usize,
@@ -792,8 +793,10 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let (mut div_r, mut mu_max) = (z, z);
     let (mut xs_u, mut xs_v) = (z, z);
     let (mut gcx, mut gcy) = (z, z);
-    let xsph = p.xsph_epsilon > 0.0;
-    let shift = p.shift_ah > 0.0;
+    // EXTRAS: XSPH or shifting is on (a compile-time false drops both sums from the loop:
+    // 5 % of the force stage with both off, measured by alternated runs).
+    let xsph = EXTRAS && p.xsph_epsilon > 0.0;
+    let shift = EXTRAS && p.shift_ah > 0.0;
     let (period, half_period) = match p.periodic.length {
         Some(l) => (l, 0.5 * l),
         None => (0.0, Real::INFINITY),
