@@ -4,7 +4,8 @@
 //!
 //! Each particle's list is gathered by that particle alone (no pair is written by two
 //! threads), so results do not depend on the thread count. Wall particles list only
-//! fluid neighbours (they need continuity only); fluid particles list everything.
+//! fluid neighbours (they need continuity only; under the modified DBC, nothing:
+//! `skip_wall_lists`); fluid particles list everything.
 //! The list is stored in fixed chunks of `CHUNK` particles, each chunk owning its own
 //! buffers, which are reused from one rebuild to the next (no allocation per step
 //! once the buffers have grown).
