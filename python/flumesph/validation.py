@@ -110,6 +110,46 @@ def markdown(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+# agreement of two runs of one case (issue 5's whole-job target) ----------------------------------
+def profile_agreement(ref: dict[str, np.ndarray], other: dict[str, np.ndarray], tau_b: float) -> dict[str, float]:
+    """How far `other`'s time-averaged profiles lie from `ref`'s, both on the same y bins
+    (columns y_m, u_ms, tau_pa of profiles.csv), over the bins where both have fluid:
+    depth-averaged u difference (% of ref's), RMS of the u difference (% of ref's depth
+    average) and RMS of the τ difference (% of the bed shear stress τ_b, Pa)."""
+    y_r, y_o = np.asarray(ref["y_m"]), np.asarray(other["y_m"])
+    if y_r.shape != y_o.shape or not np.allclose(y_r, y_o):
+        raise ValueError("the two runs' profiles are on different y bins (same case and numerics.dx needed)")
+    u_r, u_o = np.asarray(ref["u_ms"], float), np.asarray(other["u_ms"], float)
+    t_r, t_o = np.asarray(ref["tau_pa"], float), np.asarray(other["tau_pa"], float)
+    both = np.isfinite(u_r) & np.isfinite(u_o)
+    if both.sum() < 3:
+        raise ValueError("fewer than 3 y bins hold fluid in both runs")
+    ubar = float(u_r[both].mean())
+    tau_ok = both & np.isfinite(t_r) & np.isfinite(t_o)
+    return {
+        "u_mean_diff_pct": 100 * (float(u_o[both].mean()) / ubar - 1),
+        "u_profile_rms_pct": 100 * float(np.sqrt(np.mean((u_o[both] - u_r[both]) ** 2))) / ubar,
+        "tau_profile_rms_pct": 100 * float(np.sqrt(np.mean((t_o[tau_ok] - t_r[tau_ok]) ** 2))) / tau_b,
+    }
+
+
+def run_agreement(ref_dir: Path, other_dir: Path) -> dict[str, float]:
+    """`profile_agreement` of two run folders' profiles.csv, with τ_b = ρ g S₀ (H − h_d) from
+    the reference run's case and measured depth (summary.json's water_depth_mm)."""
+    import csv
+
+    def profiles(run: Path) -> dict[str, np.ndarray]:
+        with open(Path(run) / "profiles.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        return {k: np.array([float(r[k]) if r[k] != "" else np.nan for r in rows]) for k in ("y_m", "u_ms", "tau_pa")}
+
+    case = Case.from_toml(Path(ref_dir) / "case.toml")
+    depth = json.loads((Path(ref_dir) / "summary.json").read_text())["water_depth_mm"] / 1e3
+    hd = case["bed.roughness_height"] if case["bed.drag"] else 0.0
+    tau_b = an.bed_shear_stress(case["fluid.density"], case["domain.gravity"], math.sin(math.atan(case["domain.slope"])), depth, hd)
+    return profile_agreement(profiles(ref_dir), profiles(other_dir), tau_b)
+
+
 # errors against the exact solutions (shared by `flumesph validate` and the test suite) ---------
 def poiseuille_error(sim) -> float:
     """L2 error / u_max of the fluid's u against the transient Poiseuille series, now."""

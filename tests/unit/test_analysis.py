@@ -58,3 +58,28 @@ def test_travelling_pattern_gives_its_celerity_and_lag():
     assert c * tau[np.argmax(r)] == pytest.approx(x[4] - x[0], abs=c * dt)
     tau0, r0 = an.cross_correlation(e[:, 0], e[:, 0], dt, max_lag=10)
     assert r0[tau0 == 0][0] == pytest.approx(1.0)
+
+
+def test_profile_agreement_measures_what_it_names():
+    """Two log-like profiles on the same bins: a 1 % faster copy reads +1 % in the mean and
+    1 % RMS, a τ offset of 0.02 τ_b reads 2 %, bins without fluid in either run are left out,
+    and profiles on other bins are refused."""
+    import numpy as np
+    import pytest
+
+    from flumesph.validation import profile_agreement
+
+    y = np.linspace(0.0005, 0.05, 100)
+    u = 0.05 * np.log1p(y / 1e-3)
+    tau = 1.5 * (0.046 - y) / 0.046
+    ref = {"y_m": y, "u_ms": np.where(y < 0.046, u, np.nan), "tau_pa": np.where(y < 0.046, tau, np.nan)}
+    other = {"y_m": y, "u_ms": np.where(y < 0.045, 1.01 * u, np.nan), "tau_pa": np.where(y < 0.045, tau + 0.03, np.nan)}
+    a = profile_agreement(ref, other, tau_b=1.5)
+    both = y < 0.045
+    assert a["u_mean_diff_pct"] == pytest.approx(1.0, rel=1e-9)
+    assert a["u_profile_rms_pct"] == pytest.approx(100 * np.sqrt(np.mean((0.01 * u[both]) ** 2)) / u[both].mean(), rel=1e-9)
+    assert a["tau_profile_rms_pct"] == pytest.approx(2.0, rel=1e-9)
+    same = profile_agreement(ref, ref, tau_b=1.5)
+    assert all(v == 0 for v in same.values())
+    with pytest.raises(ValueError, match="different y bins"):
+        profile_agreement(ref, {**other, "y_m": y + 1e-4}, tau_b=1.5)
