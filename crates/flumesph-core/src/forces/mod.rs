@@ -741,6 +741,17 @@ struct Block64 {
     fluid: [Real; LANES],
 }
 
+// `columns4` reads fields by position: the blocks are 4 lanes, and NeighbourData keeps
+// x, y, u, v | ρ, m, P/ρ², V | τxx, τxy, τyy, fluid in this order.
+const _: () = {
+    use std::mem::offset_of;
+    const R: usize = std::mem::size_of::<Real>();
+    assert!(LANES == 4);
+    assert!(offset_of!(NeighbourData, x) == 0 && offset_of!(NeighbourData, v) == 3 * R);
+    assert!(offset_of!(NeighbourData, rho) == 4 * R && offset_of!(NeighbourData, vol) == 7 * R);
+    assert!(offset_of!(NeighbourData, txx) == 8 * R && offset_of!(NeighbourData, is_fluid) == 11 * R);
+};
+
 /// Fields j, j+1, j+2, j+3 of four neighbours' records, each as four lanes: one 4 × 4
 /// transpose of four 32-byte loads instead of sixteen scalar gathers.
 #[inline(always)]
