@@ -17,13 +17,26 @@ VELOCITY_TARGET_PCT = 5.0
 DEPTH_TARGET_PCT = 5.0
 
 
+def bed_stress(case: Case, surface: float) -> tuple[float, float]:
+    """(τ_b, h_d): the uniform-flow bed shear stress τ_b = ρ g S₀ (H − h_d), Pa, for the mean
+    surface elevation H = `surface` (m above y = 0), and the roughness height h_d (0 without
+    the bed drag)."""
+    hd = case["bed.roughness_height"] if case["bed.drag"] else 0.0
+    return an.bed_shear_stress(case["fluid.density"], case["domain.gravity"], math.sin(math.atan(case["domain.slope"])), surface, hd), hd
+
+
+def run_surface(case: Case, summary: dict[str, Any]) -> float:
+    """Mean surface elevation of a run, m above y = 0: summary.json's water depth (measured
+    from the case's datum) plus the datum; NaN if the run has no depth."""
+    return (summary["water_depth_mm"] or math.nan) * 1e-3 + case.datum
+
+
 def linear_law_error(case: Case, prof: dict[str, np.ndarray], surface: float) -> float | None:
     """RMS over h_d < y < surface − 2Δx of (τ − τ_lin)/τ_b, %, with the uniform-flow law
     τ_lin = τ_b (H − y)/(H − h_d), τ_b = ρ g S₀ (H − h_d) and H the mean surface."""
-    hd = case["bed.roughness_height"] if case["bed.drag"] else 0.0
+    tau_b, hd = bed_stress(case, surface)
     dx = case["numerics.dx"]
     y, tau = prof["y_m"], prof["tau_pa"]
-    tau_b = an.bed_shear_stress(case["fluid.density"], case["domain.gravity"], math.sin(math.atan(case["domain.slope"])), surface, hd)
     sel = np.isfinite(tau) & (y > hd) & (y < surface - 2 * dx)
     if sel.sum() < 3 or tau_b <= 0:
         return None
@@ -49,7 +62,7 @@ def condition_row(run: str | Path) -> dict[str, Any]:
     col = case.column()
     ref_u = case["reference.mean_velocity"] or math.nan
     prof = read_profiles(run)
-    surface = (s["water_depth_mm"] or math.nan) * 1e-3 + case.datum
+    surface = run_surface(case, s)
     u = s["depth_averaged_velocity_ms"]
     last = None
     ts = run / "timeseries.csv"
@@ -134,20 +147,16 @@ def profile_agreement(ref: dict[str, np.ndarray], other: dict[str, np.ndarray], 
 
 
 def run_agreement(ref_dir: Path, other_dir: Path) -> dict[str, float]:
-    """`profile_agreement` of two run folders' profiles.csv, with τ_b = ρ g S₀ (H − h_d) from
-    the reference run's case and measured depth (summary.json's water_depth_mm)."""
-    import csv
-
-    def profiles(run: Path) -> dict[str, np.ndarray]:
-        with open(Path(run) / "profiles.csv", newline="") as f:
-            rows = list(csv.DictReader(f))
-        return {k: np.array([float(r[k]) if r[k] != "" else np.nan for r in rows]) for k in ("y_m", "u_ms", "tau_pa")}
-
-    case = Case.from_toml(Path(ref_dir) / "case.toml")
-    depth = json.loads((Path(ref_dir) / "summary.json").read_text())["water_depth_mm"] / 1e3
-    hd = case["bed.roughness_height"] if case["bed.drag"] else 0.0
-    tau_b = an.bed_shear_stress(case["fluid.density"], case["domain.gravity"], math.sin(math.atan(case["domain.slope"])), depth, hd)
-    return profile_agreement(profiles(ref_dir), profiles(other_dir), tau_b)
+    """`profile_agreement` of two run folders' profiles.csv, with τ_b (`bed_stress`) at the
+    reference run's mean surface (`run_surface`), as the validation rows use it."""
+    ref_dir, other_dir = Path(ref_dir), Path(other_dir)
+    case = Case.from_toml(ref_dir / "case.toml")
+    tau_b, _ = bed_stress(case, run_surface(case, json.loads((ref_dir / "summary.json").read_text())))
+    profiles = [read_profiles(d) for d in (ref_dir, other_dir)]
+    for d, prof in zip((ref_dir, other_dir), profiles):
+        if prof is None:
+            raise ValueError(f"{d} has no profiles.csv")
+    return profile_agreement(profiles[0], profiles[1], tau_b)
 
 
 # errors against the exact solutions (shared by `flumesph validate` and the test suite) ---------
