@@ -444,6 +444,6 @@ def _progress_bar(t_end: float, t0: float):
         initial=t0,
         unit="s",
         unit_scale=False,
-        bar_format="{l_bar}{bar}| t = {n:.3f}/{total:.3f} s [{elapsed}<{remaining}, {postfix}]",
+        bar_format="{l_bar}{bar}| t = {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]",
         dynamic_ncols=True,
     )

@@ -167,3 +167,20 @@ def test_mdbc_is_refused_for_a_tank_with_the_field_named():
     case = Case.preset("still-water").with_overrides({"numerics.boundary": "mdbc", "numerics.wall_layers": 6})
     with pytest.raises(CaseError, match="numerics.boundary"):
         Simulation(case)
+
+
+def test_progress_bar_shows_the_step_rate_once_separated():
+    # tqdm puts its own ", " before a postfix; the format must not add a second one.
+    import io
+
+    from flumesph.simulation import _progress_bar
+
+    bar = _progress_bar(2.0, 0.0)
+    bar.fp = io.StringIO()
+    bar.set_postfix_str("10 steps, 5 steps/s", refresh=False)
+    bar.update(0.5)
+    text = str(bar)
+    bar.close()
+    assert "t = 0.500/2.000 s" in text
+    assert "<" in text and ", 10 steps, 5 steps/s]" in text
+    assert ", ," not in text
