@@ -98,6 +98,23 @@ def test_particle_shifting_reaches_the_core_and_holds_the_column_velocity():
     assert np.abs(x[2.0] - x[0.0]).max() > 1e-6
 
 
+def test_lower_sound_speed_follows_c0_30_in_the_ordered_profile():
+    """The fast profile's sound speed (docs/performance.md, "c₀ = 15 m/s"): the ordered
+    numerics with Verlet at c₀ = 15 m/s against the same at 30 m/s, both advanced to the same
+    0.1 s of flow from the column start (2256 and 4472 steps). Measured: U −6·10⁻⁵ relative,
+    surface +10 µm; at c₀ = 5 m/s (below 10× √(g h)) −3.8·10⁻⁴ and +28 µm. Asserted: U within
+    2·10⁻⁴ and the surface within 20 µm, which c₀ = 5 fails."""
+    ordered = {"numerics.kernel": "wendland-c2", "numerics.shifting": 2.0, "numerics.integrator": "verlet"}
+    out = {}
+    for c0 in (30.0, 15.0):
+        sim = Simulation(coarse_condition_1(**ordered, **{"fluid.sound_speed": c0}))
+        sim.advance_to(0.1)
+        out[c0] = sim.statistics.measure(sim.particles())
+    (u30, s30), (u15, s15) = out[30.0], out[15.0]
+    assert u15 == pytest.approx(u30, rel=2e-4)
+    assert abs(s15 - s30) < 20e-6
+
+
 def test_bed_drag_slows_the_flow():
     """Same start, same steps, with and without the sphere drag: the drag must take
     momentum out (deterministic runs, so the difference is the drag alone). Measured
