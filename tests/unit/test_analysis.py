@@ -64,9 +64,6 @@ def test_profile_agreement_measures_what_it_names():
     """Two log-like profiles on the same bins: a 1 % faster copy reads +1 % in the mean and
     1 % RMS, a τ offset of 0.02 τ_b reads 2 %, bins without fluid in either run are left out,
     and profiles on other bins are refused."""
-    import numpy as np
-    import pytest
-
     from flumesph.validation import profile_agreement
 
     y = np.linspace(0.0005, 0.05, 100)
