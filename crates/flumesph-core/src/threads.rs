@@ -40,6 +40,10 @@ pub struct Threads {
     /// Time per step of the current trial's segments, s.
     trial: Vec<f64>,
     explored: bool,
+    /// Steps and seconds of a segment still being assembled from pieces, per pool: a drive
+    /// ended by a time target or by the caller's wall budget (100 ms between signal checks)
+    /// hands over a short piece, and at ~2 ms a step every segment is cut that way.
+    pending: [(u64, f64); 2],
 }
 
 fn build(n: usize) -> Result<Arc<ThreadPool>, CoreError> {
@@ -60,7 +64,7 @@ impl Threads {
         if adaptive && threads > 1 {
             pools.push(build(1)?);
         }
-        Ok(Threads { pools, active: 0, since_explore: 0, recent: Vec::new(), trial: Vec::new(), explored: false })
+        Ok(Threads { pools, active: 0, since_explore: 0, recent: Vec::new(), trial: Vec::new(), explored: false, pending: [(0, 0.0); 2] })
     }
 
     /// Threads of the full pool.
@@ -83,38 +87,41 @@ impl Threads {
                 || (self.recent.len() >= WARM && (!self.explored || self.since_explore >= EXPLORE_EVERY)))
     }
 
-    /// The pool (index) and the number of steps of the next segment.
+    /// The pool (index) and the number of steps of the next segment (what is left of it
+    /// when a piece of it has run already).
     pub fn next_segment(&self) -> (usize, u64) {
-        if self.trial_due() {
-            (1 - self.active, SEGMENT)
-        } else {
-            (self.active, SEGMENT)
-        }
+        let index = if self.trial_due() { 1 - self.active } else { self.active };
+        (index, SEGMENT - self.pending[index].0)
     }
 
     pub fn pool(&self, index: usize) -> Arc<ThreadPool> {
         self.pools[index].clone()
     }
 
-    /// Records a segment: `steps` steps on pool `index` took `elapsed`. Only complete
-    /// segments count as measurements (a short one ended at a target or a budget).
+    /// Records a segment: `steps` steps on pool `index` took `elapsed`. Short pieces (a
+    /// segment ended at a target or a budget) add up: a measurement is taken when a pool
+    /// has `SEGMENT` steps together, so a trial completes however the caller slices time.
     pub fn record(&mut self, index: usize, steps: u64, elapsed: Duration) {
         if steps == 0 {
             return;
         }
-        let per_step = elapsed.as_secs_f64() / steps as f64;
         if index == self.active {
             self.since_explore += steps;
-            if steps == SEGMENT {
-                self.recent.push(per_step);
-                if self.recent.len() > WARM {
-                    self.recent.remove(0);
-                }
-            }
+        }
+        let pending = &mut self.pending[index];
+        pending.0 += steps;
+        pending.1 += elapsed.as_secs_f64();
+        if pending.0 < SEGMENT {
             return;
         }
-        if steps < SEGMENT {
-            return; // an interrupted trial segment: try again next time
+        let per_step = pending.1 / pending.0 as f64;
+        *pending = (0, 0.0);
+        if index == self.active {
+            self.recent.push(per_step);
+            if self.recent.len() > WARM {
+                self.recent.remove(0);
+            }
+            return;
         }
         self.trial.push(per_step);
         if self.trial.len() < TRIAL {
@@ -126,6 +133,7 @@ impl Threads {
             self.recent = self.trial.clone();
         }
         self.trial.clear();
+        self.pending = [(0, 0.0); 2];
         self.since_explore = 0;
         self.explored = true;
     }
@@ -162,12 +170,11 @@ mod tests {
     }
 
     #[test]
-    fn keeps_the_active_pool_within_the_margin_and_ignores_short_segments() {
+    fn keeps_the_active_pool_within_the_margin() {
         let mut t = Threads::new(2, true).unwrap();
         for _ in 0..WARM {
             t.record(0, SEGMENT, seg(1e-3));
         }
-        t.record(1, 3, seg(1e-6)); // short: not a measurement
         for _ in 0..TRIAL {
             t.record(1, SEGMENT, seg(0.97e-3));
         }
@@ -178,5 +185,43 @@ mod tests {
             off.record(0, SEGMENT, seg(1.0));
             assert_eq!(off.next_segment().0, 0);
         }
+    }
+
+    /// Every piece cut short (a 2 ms step under the 100 ms budget between signal checks,
+    /// so ≈ 50 steps a piece): the pieces still make up segments, the trial completes and
+    /// the solver does not stay on the trial pool. Before the pieces were added up, a trial
+    /// cut short was retried forever, and 1.5 mm predictor-corrector runs stepped on one
+    /// thread at half speed with the second idle.
+    #[test]
+    fn pieces_cut_short_make_up_segments() {
+        let mut t = Threads::new(2, true).unwrap();
+        let mut on_single = 0;
+        let mut steps = 0;
+        while steps < 20 * EXPLORE_EVERY {
+            let (index, n) = t.next_segment();
+            assert!(n >= 1 && n <= SEGMENT);
+            let piece = n.min(50);
+            // the full pool is twice as fast: 1 ms a step against 2 ms
+            let per_step = if index == 0 { 1e-3 } else { 2e-3 };
+            t.record(index, piece, Duration::from_secs_f64(per_step * piece as f64));
+            if index == 1 {
+                on_single += piece;
+            }
+            steps += piece;
+        }
+        assert_eq!(t.active_threads(), 2);
+        assert!(t.explored);
+        // trials only: TRIAL segments per EXPLORE_EVERY steps, ≈ 3 %
+        let share = on_single as f64 / steps as f64;
+        assert!(share < 0.05, "{share}");
+        // and the other way round: the single thread wins when the full pool is slow
+        let mut t = Threads::new(2, true).unwrap();
+        for _ in 0..200 {
+            let (index, n) = t.next_segment();
+            let piece = n.min(30);
+            let per_step = if index == 0 { 3e-3 } else { 2e-3 };
+            t.record(index, piece, Duration::from_secs_f64(per_step * piece as f64));
+        }
+        assert_eq!(t.active_threads(), 1);
     }
 }
