@@ -8,6 +8,8 @@ from flumesph import Case, Simulation
 from flumesph.column import solve_case
 
 STEPS = 3000  # ≈ 0.034 s of simulated time at Δx = 3 mm
+# The ordered numerics (docs/numerics.md, "Particle order"), which the fast profile builds on.
+ORDERED = {"numerics.kernel": "wendland-c2", "numerics.shifting": 2.0}
 
 
 def coarse_condition_1(**overrides):
@@ -83,10 +85,9 @@ def test_particle_shifting_reaches_the_core_and_holds_the_column_velocity():
     must act: the same run with numerics.shifting = 0 ends with other positions. Measured:
     U −0.07 % (no shifting) and +0.12 % (shifting) of the column's, positions up to 0.21 mm
     apart; asserted > 1 µm, far above rounding and far below what was measured."""
-    ordered = {"numerics.kernel": "wendland-c2", "numerics.integrator": "verlet"}
     x = {}
     for a in (0.0, 2.0):
-        case = coarse_condition_1(**ordered, **{"numerics.shifting": a})
+        case = coarse_condition_1(**{**ORDERED, "numerics.integrator": "verlet", "numerics.shifting": a})
         sim = Simulation(case)
         sim._solver.step(STEPS)
         p = sim.particles()
@@ -104,10 +105,9 @@ def test_lower_sound_speed_follows_c0_30_in_the_ordered_profile():
     0.1 s of flow from the column start (2256 and 4472 steps). Measured: U −6·10⁻⁵ relative,
     surface +10 µm; at c₀ = 5 m/s (below 10× √(g h)) −3.8·10⁻⁴ and +28 µm. Asserted: U within
     2·10⁻⁴ and the surface within 20 µm, which c₀ = 5 fails."""
-    ordered = {"numerics.kernel": "wendland-c2", "numerics.shifting": 2.0, "numerics.integrator": "verlet"}
     out = {}
     for c0 in (30.0, 15.0):
-        sim = Simulation(coarse_condition_1(**ordered, **{"fluid.sound_speed": c0}))
+        sim = Simulation(coarse_condition_1(**{**ORDERED, "numerics.integrator": "verlet", "fluid.sound_speed": c0}))
         sim.advance_to(0.1)
         out[c0] = sim.statistics.measure(sim.particles())
     (u30, s30), (u15, s15) = out[30.0], out[15.0]
@@ -148,8 +148,7 @@ def test_ordered_numerics_reproduce_the_column_model(tmp_path):
     within 5 % of the column and the stress within 10 % (about 15 min on one core)."""
     case = Case.preset("condition-1").with_overrides({
         "numerics.dx": 0.003, "initial.velocity": "column", "time.t_end": 30.0, "statistics.start": 15.0,
-        "bed.drag_form": "resolution-independent", "fluid.sound_speed": 30.0, "numerics.integrator": "verlet",
-        "numerics.kernel": "wendland-c2", "numerics.shifting": 2.0})
+        "bed.drag_form": "resolution-independent", "fluid.sound_speed": 30.0, "numerics.integrator": "verlet", **ORDERED})
     from flumesph.validation import condition_row
 
     Simulation(case, out=tmp_path / "run").run(progress=False)
