@@ -4,7 +4,9 @@ For the interior fluid particles (y > 3 Δx above the bed line and more than 3 �
 99th percentile of the fluid's height) it prints
 the fraction whose nearest neighbour is closer than 0.7 Δx ("paired": on the initial lattice
 every nearest neighbour is at 1 Δx) and the standard deviation of the nearest-neighbour
-distance in Δx (0 on the lattice). Periodic in x with the run's period. Reads the run's
+distance in Δx (0 on the lattice), and the row coherence R = |mean(exp(2πi y/Δx))| of the
+same particles (1 while every particle sits on one of the initial lattice's rows, near 0 while
+the rows re-form; rows that re-form at another height bring it back up). Periodic in x with the run's period. Reads the run's
 case.toml and snapshots/particles_*.vtp only.
 
 Usage: python examples/particle_order.py RUN_DIR [RUN_DIR ...] [--every K]  (every K-th snapshot, default 3)
@@ -37,5 +39,6 @@ for run in map(Path, args):
         d, _ = cKDTree(pts, boxsize=[period, 1e9]).query(pts, k=2)
         nn = d[:, 1] / dx
         inner = (y > 3 * dx) & (y < np.percentile(y, 99) - 3 * dx)
-        cells.append(f"{s['time']:.0f} s: {(nn[inner] < 0.7).mean():.2f}/{nn[inner].std():.3f}")
-    print(f"{run}: paired fraction / nearest-neighbour spread (Δx) at " + ", ".join(cells))
+        rows = abs(np.mean(np.exp(2j * np.pi * y[inner] / dx)))
+        cells.append(f"{s['time']:.0f} s: {(nn[inner] < 0.7).mean():.2f}/{nn[inner].std():.3f}/{rows:.2f}")
+    print(f"{run}: paired fraction / nearest-neighbour spread (Δx) / row coherence at " + ", ".join(cells))
