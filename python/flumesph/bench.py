@@ -44,6 +44,7 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "particle_steps_per_s_median": {},
         "ms_per_step": {},
         "active_threads": {},
+        "fallback_steps": {},
         "stages_s": {},
     }
     for t in threads:
@@ -72,4 +73,5 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         results["ms_per_step"][str(t)] = 1e3 * best[0] / steps
         results["stages_s"][str(t)] = best[1]
         results["active_threads"][str(t)] = sim._solver.active_threads
+        results["fallback_steps"][str(t)] = sim._solver.fallback_steps
     return results

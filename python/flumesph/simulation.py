@@ -396,6 +396,8 @@ class Simulation:
             "particle_steps_per_s": n * self.steps / self.wall_time_s if self.wall_time_s > 0 else None,
             "threads": self._solver.threads,
             "active_threads": self._solver.active_threads,
+            # steps on the adaptive pool's single-thread fallback since the start or the resume
+            "fallback_steps": self._solver.fallback_steps,
             "precision": self.case["numerics.precision"],
             "integrator": self.case["numerics.integrator"],
             "boundary": self.case["numerics.boundary"],

@@ -240,6 +240,12 @@ impl Solver {
         self.pool.active_threads()
     }
 
+    /// Steps run on the adaptive pool's single-thread fallback since this solver was built
+    /// (threads.rs; trials included).
+    pub fn fallback_steps(&self) -> u64 {
+        self.pool.fallback_steps()
+    }
+
     pub fn kernel(&self) -> &Kernel {
         &self.kernel
     }

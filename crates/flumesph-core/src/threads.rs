@@ -44,6 +44,8 @@ pub struct Threads {
     /// ended by a time target or by the caller's wall budget (100 ms between signal checks)
     /// hands over a short piece, and at ~2 ms a step every segment is cut that way.
     pending: [(u64, f64); 2],
+    /// Steps run on each pool since the start (trials included).
+    steps_run: [u64; 2],
 }
 
 fn build(n: usize) -> Result<Arc<ThreadPool>, CoreError> {
@@ -64,7 +66,7 @@ impl Threads {
         if adaptive && threads > 1 {
             pools.push(build(1)?);
         }
-        Ok(Threads { pools, active: 0, since_explore: 0, recent: Vec::new(), trial: Vec::new(), explored: false, pending: [(0, 0.0); 2] })
+        Ok(Threads { pools, active: 0, since_explore: 0, recent: Vec::new(), trial: Vec::new(), explored: false, pending: [(0, 0.0); 2], steps_run: [0; 2] })
     }
 
     /// Threads of the full pool.
@@ -75,6 +77,16 @@ impl Threads {
     /// Threads of the pool in use now.
     pub fn active_threads(&self) -> usize {
         self.pools[self.active].current_num_threads()
+    }
+
+    /// Steps run on the single-thread fallback since the start, trials included (0 without
+    /// adaptation). With a quiet machine about 3 % of the steps; most of them on a busy one.
+    pub fn fallback_steps(&self) -> u64 {
+        if self.pools.len() > 1 {
+            self.steps_run[1]
+        } else {
+            0
+        }
     }
 
     pub fn active_pool(&self) -> Arc<ThreadPool> {
@@ -105,6 +117,7 @@ impl Threads {
         if steps == 0 {
             return;
         }
+        self.steps_run[index] += steps;
         if index == self.active {
             self.since_explore += steps;
         }
@@ -211,6 +224,7 @@ mod tests {
         }
         assert_eq!(t.active_threads(), 2);
         assert!(t.explored);
+        assert_eq!(t.fallback_steps(), on_single);
         // trials only: TRIAL segments per EXPLORE_EVERY steps, ≈ 3 %
         let share = on_single as f64 / steps as f64;
         assert!(share < 0.05, "{share}");

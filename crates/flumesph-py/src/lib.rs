@@ -104,6 +104,13 @@ impl Solver {
         self.inner.active_threads()
     }
 
+    /// Steps run on the single-thread fallback of the adaptive pool since this solver was
+    /// built or restored (trials included; 0 without adaptation).
+    #[getter]
+    fn fallback_steps(&self) -> u64 {
+        self.inner.fallback_steps()
+    }
+
     #[getter]
     fn n_fluid(&self) -> usize {
         self.inner.particles.n_fluid()
