@@ -10,7 +10,10 @@
 //! after the first `WARM` segments and then every `EXPLORE_EVERY` steps it runs `TRIAL`
 //! segments on the other pool, which becomes active when it was at least `MARGIN` faster
 //! per step. A trial costs about TRIAL·SEGMENT/EXPLORE_EVERY ≈ 3 % of the steps at worst
-//! (when the trial pool is half as fast). Results do not depend on the choice: every thread
+//! (when the trial pool is half as fast). Each trial that loses doubles the interval, up to
+//! `EXPLORE_MAX` steps (≈ 0.4 %), and a switch starts it again at `EXPLORE_EVERY`: a machine
+//! whose load does not change stops paying for the trials, and a change of load is still
+//! seen within `EXPLORE_MAX` steps (≈ 15-60 s of wall time at 0.5-2 ms a step). Results do not depend on the choice: every thread
 //! count gives the same bits (tests/properties.rs), so switching changes only the speed.
 use std::sync::Arc;
 use std::time::Duration;
@@ -25,8 +28,10 @@ pub const SEGMENT: u64 = 64;
 pub const WARM: usize = 4;
 /// Segments per trial of the other pool.
 pub const TRIAL: usize = 2;
-/// Steps between trials.
+/// Steps between trials after a switch (and at the start).
 pub const EXPLORE_EVERY: u64 = 4096;
+/// The longest interval between trials, reached after three trials lost in a row.
+pub const EXPLORE_MAX: u64 = 8 * EXPLORE_EVERY;
 /// A trial must beat the active pool's time per step by this fraction to take over.
 pub const MARGIN: f64 = 0.05;
 
@@ -35,6 +40,8 @@ pub struct Threads {
     pools: Vec<Arc<ThreadPool>>,
     active: usize,
     since_explore: u64,
+    /// Steps between trials now: EXPLORE_EVERY, doubled by each trial lost, up to EXPLORE_MAX.
+    explore_every: u64,
     /// Time per step of the active pool's last complete segments, s (newest last).
     recent: Vec<f64>,
     /// Time per step of the current trial's segments, s.
@@ -66,7 +73,7 @@ impl Threads {
         if adaptive && threads > 1 {
             pools.push(build(1)?);
         }
-        Ok(Threads { pools, active: 0, since_explore: 0, recent: Vec::new(), trial: Vec::new(), explored: false, pending: [(0, 0.0); 2], steps_run: [0; 2] })
+        Ok(Threads { pools, active: 0, since_explore: 0, explore_every: EXPLORE_EVERY, recent: Vec::new(), trial: Vec::new(), explored: false, pending: [(0, 0.0); 2], steps_run: [0; 2] })
     }
 
     /// Threads of the full pool.
@@ -96,7 +103,7 @@ impl Threads {
     fn trial_due(&self) -> bool {
         self.pools.len() > 1
             && (!self.trial.is_empty()
-                || (self.recent.len() >= WARM && (!self.explored || self.since_explore >= EXPLORE_EVERY)))
+                || (self.recent.len() >= WARM && (!self.explored || self.since_explore >= self.explore_every)))
     }
 
     /// The pool (index) and the number of steps of the next segment (what is left of it
@@ -144,6 +151,9 @@ impl Threads {
         if t < (1.0 - MARGIN) * r {
             self.active = index;
             self.recent = self.trial.clone();
+            self.explore_every = EXPLORE_EVERY;
+        } else {
+            self.explore_every = (2 * self.explore_every).min(EXPLORE_MAX);
         }
         self.trial.clear();
         self.pending = [(0, 0.0); 2];
@@ -225,9 +235,11 @@ mod tests {
         assert_eq!(t.active_threads(), 2);
         assert!(t.explored);
         assert_eq!(t.fallback_steps(), on_single);
-        // trials only: TRIAL segments per EXPLORE_EVERY steps, ≈ 3 %
+        // trials only: TRIAL segments per EXPLORE_EVERY steps at first (≈ 3 %), then fewer
+        // as the interval doubles up to EXPLORE_MAX (≈ 0.4 %)
         let share = on_single as f64 / steps as f64;
-        assert!(share < 0.05, "{share}");
+        assert!(share < 0.02, "{share}");
+        assert_eq!(t.explore_every, EXPLORE_MAX);
         // and the other way round: the single thread wins when the full pool is slow
         let mut t = Threads::new(2, true).unwrap();
         for _ in 0..200 {
@@ -237,5 +249,34 @@ mod tests {
             t.record(index, piece, Duration::from_secs_f64(per_step * piece as f64));
         }
         assert_eq!(t.active_threads(), 1);
+    }
+
+    /// A machine whose load does not change: the trials thin out to one per EXPLORE_MAX
+    /// steps. When the load changes after that, the other pool takes over at the next trial,
+    /// and the interval starts again from EXPLORE_EVERY.
+    #[test]
+    fn trials_thin_out_while_the_load_holds() {
+        let mut t = Threads::new(2, true).unwrap();
+        let mut per_step = [1e-3, 1.8e-3]; // quiet: the full pool is faster
+        let mut run = |t: &mut Threads, steps: u64, per_step: [f64; 2]| {
+            let mut done = 0;
+            while done < steps {
+                let (index, n) = t.next_segment();
+                t.record(index, n, Duration::from_secs_f64(per_step[index] * n as f64));
+                done += n;
+            }
+        };
+        run(&mut t, 40 * EXPLORE_EVERY, per_step);
+        assert_eq!((t.active_threads(), t.explore_every), (2, EXPLORE_MAX));
+        let before = t.fallback_steps();
+        run(&mut t, 10 * EXPLORE_MAX, per_step);
+        let share = (t.fallback_steps() - before) as f64 / (10 * EXPLORE_MAX) as f64;
+        assert!(share < 0.005, "{share}"); // TRIAL · SEGMENT / EXPLORE_MAX ≈ 0.4 %
+        // another process takes a core: the full pool is now the slower one
+        per_step = [2.5e-3, 1.8e-3];
+        run(&mut t, EXPLORE_MAX + 4 * SEGMENT, per_step);
+        assert_eq!(t.active_threads(), 1);
+        // restarted from EXPLORE_EVERY at the switch (one more lost trial may have doubled it)
+        assert!(t.explore_every <= 2 * EXPLORE_EVERY, "{}", t.explore_every);
     }
 }
