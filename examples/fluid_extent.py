@@ -8,20 +8,19 @@ from the particles' volumes m/ρ (docs/validation.md, the ordered numerics over 
 
 Usage: python examples/fluid_extent.py RUN_DIR [--every K]  (every K-th snapshot, default 5)
 """
-import sys
+import argparse
 from pathlib import Path
 
 import numpy as np
 
 from flumesph.output import read_vtp
 
-args = sys.argv[1:]
-every = 5
-if "--every" in args:
-    k = args.index("--every")
-    every = int(args[k + 1])
-    del args[k : k + 2]
-run = Path(args[0])
+parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+parser.add_argument("run", type=Path, help="run directory")
+parser.add_argument("--every", type=int, default=5, help="every K-th snapshot (default 5)")
+args = parser.parse_args()
+every = args.every
+run = args.run
 for snap in sorted((run / "snapshots").glob("particles_*.vtp"))[::every]:
     s = read_vtp(snap)
     fluid = s["is_wall"] == 0

@@ -11,7 +11,7 @@ case.toml and snapshots/particles_*.vtp only.
 
 Usage: python examples/particle_order.py RUN_DIR [RUN_DIR ...] [--every K]  (every K-th snapshot, default 3)
 """
-import sys
+import argparse
 from pathlib import Path
 
 import numpy as np
@@ -20,13 +20,12 @@ from scipy.spatial import cKDTree
 from flumesph import Case
 from flumesph.output import read_vtp
 
-args = sys.argv[1:]
-every = 3
-if "--every" in args:
-    k = args.index("--every")
-    every = int(args[k + 1])
-    del args[k : k + 2]
-for run in map(Path, args):
+parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+parser.add_argument("runs", nargs="+", type=Path, help="run directories")
+parser.add_argument("--every", type=int, default=3, help="every K-th snapshot (default 3)")
+args = parser.parse_args()
+every = args.every
+for run in args.runs:
     case = Case.from_toml(run / "case.toml")
     dx = case["numerics.dx"]
     period = round(case["domain.length"] / dx) * dx
