@@ -13,8 +13,9 @@
 //! (when the trial pool is half as fast). Each trial that loses doubles the interval, up to
 //! `EXPLORE_MAX` steps (≈ 0.4 %), and a switch starts it again at `EXPLORE_EVERY`: a machine
 //! whose load does not change stops paying for the trials, and a change of load is still
-//! seen within `EXPLORE_MAX` steps (≈ 15-60 s of wall time at 0.5-2 ms a step). Results do not depend on the choice: every thread
-//! count gives the same bits (tests/properties.rs), so switching changes only the speed.
+//! seen within `EXPLORE_MAX` steps (≈ 15-60 s of wall time at 0.5-2 ms a step). Results
+//! do not depend on the choice: every thread count gives the same bits (tests/properties.rs),
+//! so switching changes only the speed.
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -87,7 +88,8 @@ impl Threads {
     }
 
     /// Steps run on the single-thread fallback since the start, trials included (0 without
-    /// adaptation). With a quiet machine about 3 % of the steps; most of them on a busy one.
+    /// adaptation). On a quiet machine the trials only: ≈ 3 % of the first steps, ≈ 0.4 % once
+    /// the interval has grown to EXPLORE_MAX; on a busy one most of the steps.
     pub fn fallback_steps(&self) -> u64 {
         if self.pools.len() > 1 {
             self.steps_run[1]
