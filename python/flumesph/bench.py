@@ -4,7 +4,14 @@ second for each thread count, with per-stage timings.
 Each thread count runs a warm-up, then `repeats` timed segments of `steps` steps on the
 same simulation. `particle_steps_per_s` is the best segment (the least disturbed by other
 work on a shared machine: the usual convention for throughput), and
-`particle_steps_per_s_median` the median, so the spread is visible."""
+`particle_steps_per_s_median` the median, so the spread is visible.
+
+`run_path_particle_steps_per_s` times one more segment of the same length through
+`Simulation.advance_to`, the path `flumesph run` takes (a time target, and the 100 ms slices
+between signal checks that the thread pool's measurements must survive). It should sit
+within the spread of the rest. A large gap means that runs lose time the bench's
+`step(n)` does not see: that is how the stuck trials of the adaptive pool were missed
+(docs/performance.md)."""
 from __future__ import annotations
 
 import os
@@ -45,6 +52,7 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "ms_per_step": {},
         "active_threads": {},
         "fallback_steps": {},
+        "run_path_particle_steps_per_s": {},
         "stages_s": {},
     }
     for t in threads:
@@ -72,6 +80,9 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         results["particle_steps_per_s_median"][str(t)] = statistics.median(rates)
         results["ms_per_step"][str(t)] = 1e3 * best[0] / steps
         results["stages_s"][str(t)] = best[1]
+        s0, start = sim.steps, time.perf_counter()
+        sim.advance_to(sim.time + steps * sim.dt)
+        results["run_path_particle_steps_per_s"][str(t)] = n * (sim.steps - s0) / (time.perf_counter() - start)
         results["active_threads"][str(t)] = sim._solver.active_threads
         results["fallback_steps"][str(t)] = sim._solver.fallback_steps
     return results
