@@ -115,6 +115,25 @@ def test_lower_sound_speed_follows_c0_30_in_the_ordered_profile():
     assert abs(s15 - s30) < 20e-6
 
 
+def test_wall_offset_keeps_the_first_fluid_row_down_under_shifting():
+    """numerics.wall_offset (docs/validation.md, the ordered numerics over 120 s): with the
+    top wall layer on the wall line, its Δx/2 strip overlaps the first fluid row by Δx/4 and
+    the shift lifts that row. With the layers 0.25 Δx lower the row stays. Ordered numerics,
+    Verlet, c₀ 15, 0.1 s of flow at 3 mm. Measured: the first row's mean height 1.50 → 2.07 mm
+    on the line, 1.50 → 1.45 mm with the offset. Asserted: a lift above Δx/8 on the line, and
+    within Δx/16 of the start with the offset."""
+    dx = 0.003
+    first_row = {}
+    for offset in (0.0, 0.25):
+        sim = Simulation(coarse_condition_1(**{**ORDERED, "numerics.integrator": "verlet", "fluid.sound_speed": 15.0, "numerics.wall_offset": offset}))
+        sim.advance_to(0.1)
+        p = sim.particles()
+        y = np.sort(p["y"][~p["is_wall"]])
+        first_row[offset] = y[: round(sim.case["domain.length"] / dx)].mean()
+    assert first_row[0.0] - 0.5 * dx > dx / 8, first_row
+    assert abs(first_row[0.25] - 0.5 * dx) < dx / 16, first_row
+
+
 def test_bed_drag_slows_the_flow():
     """Same start, same steps, with and without the sphere drag: the drag must take
     momentum out (deterministic runs, so the difference is the drag alone). Measured

@@ -234,6 +234,10 @@ pub struct SolverConfig {
     /// ∇·r below which a particle counts as free surface and is not shifted.
     #[serde(default = "default_shifting_surface")]
     pub shifting_surface: Real,
+    /// Depth of the first wall layer below the wall line, in Δx (geometry.rs; flume and
+    /// channel). 0: on the line (SPHysics). 0.25: the top layer's strip ends at the line.
+    #[serde(default)]
+    pub wall_offset: Real,
     pub density_filter: FilterKind,
     /// Steps between density filter applications.
     pub filter_interval: u32,
@@ -309,6 +313,7 @@ impl SolverConfig {
             xsph_epsilon: 0.0,
             shifting: 0.0,
             shifting_surface: 1.9,
+            wall_offset: 0.0,
             density_filter: FilterKind::None,
             filter_interval: 30,
             density_diffusion: DiffusionKind::None,

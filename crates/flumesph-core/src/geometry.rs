@@ -4,7 +4,8 @@
 //! H/Δx rows and its mass is exactly that of the water it represents. Walls are dynamic
 //! boundary particles laid as in SPHysics 2D: staggered layers Δx/2 apart, each particle
 //! of mass ½ρ₀Δx² (so the wall's number density matches ρ₀). The first layer sits on
-//! the wall line (y = 0 for a bed), further layers outside it.
+//! the wall line (y = 0 for a bed), or `wall_offset` Δx outside it in a flume or channel,
+//! further layers outside that.
 //! Start-up density is hydrostatic: P = ρ₀ g cosθ (H − y) through the EOS, mass = ρΔx².
 use std::collections::BTreeSet;
 
@@ -120,11 +121,14 @@ fn fluid_rows(p: &mut Particles, nx: usize, ny: usize, dx: Real, rho_at: impl Fn
     }
 }
 
-/// Builds the particles of `spec` with spacing `dx` and `wall_layers` wall layers.
+/// Builds the particles of `spec` with spacing `dx` and `wall_layers` wall layers, the first
+/// `wall_offset` Δx outside the wall line (flume and channel; a tank's walls stay on it).
+#[allow(clippy::too_many_arguments)]
 pub fn build(
     spec: &GeometrySpec,
     dx: Real,
     wall_layers: usize,
+    wall_offset: Real,
     eos: &Eos,
     g_normal: Real,
     initial: &InitialVelocity,
@@ -142,7 +146,7 @@ pub fn build(
             let ny = cells("domain.depth", *depth, dx)?;
             let depth = &(ny as Real * dx);
             for k in 0..wall_layers {
-                let y = -(k as Real) * 0.5 * dx;
+                let y = -(k as Real * 0.5 + wall_offset) * dx;
                 wall_row(&mut p, nx, dx, k, y, hydro(*depth, y).max(rho0), wall_mass);
             }
             fluid_rows(&mut p, nx, ny, dx, |y| hydro(*depth, y), initial);
@@ -158,7 +162,8 @@ pub fn build(
             let ny = cells("domain.height", *height, dx)?;
             let height = &(ny as Real * dx);
             for k in 0..wall_layers {
-                for y in [-(k as Real) * 0.5 * dx, *height + k as Real * 0.5 * dx] {
+                let out = (k as Real * 0.5 + wall_offset) * dx;
+                for y in [-out, *height + out] {
                     wall_row(&mut p, nx, dx, k, y, hydro(*height, y).max(rho0), wall_mass);
                 }
             }
@@ -175,6 +180,9 @@ pub fn build(
             height,
             fluid_blocks,
         } => {
+            if wall_offset != 0.0 {
+                return Err(CoreError::config("numerics.wall_offset", format!("{wall_offset} is for a flume or a channel; a tank's walls stay on its wall lines (use 0)")));
+            }
             let nx = cells("domain.length", *length, dx)?;
             let ny = cells("domain.height", *height, dx)?;
             let (length, height) = (&(nx as Real * dx), &(ny as Real * dx));
@@ -276,6 +284,7 @@ mod tests {
             },
             dx,
             2,
+            0.0,
             &eos,
             9.81,
             &InitialVelocity::Uniform { u: 0.3 },
@@ -304,6 +313,7 @@ mod tests {
             },
             0.0015,
             2,
+            0.0,
             &eos,
             9.81,
             &InitialVelocity::Rest,
@@ -313,5 +323,36 @@ mod tests {
         assert_eq!(l.particles.len(), 4389);
         assert!((l.periodic_length.unwrap() - 0.1995).abs() < 1e-12);
         assert!((l.surface - 0.0465).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wall_offset_moves_the_wall_layers_out_of_the_fluid() {
+        let eos = Eos::new(EosKind::Tait, 1000.0, 60.0, 7.0);
+        let dx = 0.003;
+        let walls_y = |spec: &GeometrySpec, offset: Real| -> Vec<Real> {
+            let l = build(spec, dx, 6, offset, &eos, 9.81, &InitialVelocity::Rest).unwrap();
+            let p = &l.particles;
+            let mut y: Vec<Real> = (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Wall).map(|i| p.y[i]).collect();
+            y.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            y.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+            y
+        };
+        let flume = GeometrySpec::Flume { length: 0.03, depth: 0.012 };
+        let on_line = walls_y(&flume, 0.0);
+        let lower = walls_y(&flume, 0.25);
+        assert_eq!(on_line.len(), 6);
+        for (a, b) in on_line.iter().zip(&lower) {
+            assert!((b - (a - 0.25 * dx)).abs() < 1e-12, "{a} {b}");
+        }
+        // the top layer's strip, Δx/2 high, now ends on the wall line y = 0
+        assert!((lower[5] + 0.25 * dx).abs() < 1e-12);
+        // a channel's lid moves out by the same amount
+        let channel = GeometrySpec::Channel { length: 0.03, height: 0.012 };
+        let y = walls_y(&channel, 0.25);
+        assert!((y[y.len() - 1] - (0.012 + 2.75 * dx)).abs() < 1e-12 && (y[0] + 2.75 * dx).abs() < 1e-12);
+        // a tank refuses it, naming the field
+        let tank = GeometrySpec::Tank { length: 0.03, height: 0.03, fluid_blocks: vec![Block { x: [0.0, 0.01], y: [0.0, 0.01] }] };
+        let e = build(&tank, dx, 2, 0.25, &eos, 9.81, &InitialVelocity::Rest).err().unwrap();
+        assert!(e.to_string().contains("numerics.wall_offset"), "{e}");
     }
 }

@@ -142,7 +142,7 @@ impl Solver {
         let eos = Eos::new(config.eos, config.rho0, config.c0, config.gamma);
         // g cosθ, the bed-normal component of gravity, sets the hydrostatic start.
         let g_normal = -config.gravity[1];
-        let layout = geometry::build(spec, config.dx, wall_layers, &eos, g_normal, initial)?;
+        let layout = geometry::build(spec, config.dx, wall_layers, config.wall_offset, &eos, g_normal, initial)?;
         config.periodic_length = layout.periodic_length;
         config.wall_planes = layout.wall_planes;
         Self::new(config, layout.particles)
