@@ -260,7 +260,7 @@ mod tests {
     fn trials_thin_out_while_the_load_holds() {
         let mut t = Threads::new(2, true).unwrap();
         let mut per_step = [1e-3, 1.8e-3]; // quiet: the full pool is faster
-        let mut run = |t: &mut Threads, steps: u64, per_step: [f64; 2]| {
+        let run = |t: &mut Threads, steps: u64, per_step: [f64; 2]| {
             let mut done = 0;
             while done < steps {
                 let (index, n) = t.next_segment();
