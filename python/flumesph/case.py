@@ -333,8 +333,6 @@ class Case:
             if v["domain.height"] < 2 * dx:
                 raise CaseError(f"domain.height ({v['domain.height']:g} m) must hold at least 2 particle layers (2Δx = {2 * dx:g} m)")
         if kind == "tank":
-            if v["numerics.wall_offset"] != 0:
-                raise CaseError(f'numerics.wall_offset ({v["numerics.wall_offset"]:g}) is for a flume or a channel; a tank\'s walls stay on its wall lines: use 0')
             blocks = v["domain.fluid_blocks"]
             if not blocks:
                 raise CaseError('domain.fluid_blocks ([]) must list at least one fluid rectangle for domain.kind = "tank"')
