@@ -91,11 +91,7 @@ impl Threads {
     /// adaptation). On a quiet machine the trials only: ≈ 3 % of the first steps, ≈ 0.4 % once
     /// the interval has grown to EXPLORE_MAX; on a busy one most of the steps.
     pub fn fallback_steps(&self) -> u64 {
-        if self.pools.len() > 1 {
-            self.steps_run[1]
-        } else {
-            0
-        }
+        self.steps_run[1] // only a second pool, the fallback, is ever recorded as index 1
     }
 
     pub fn active_pool(&self) -> Arc<ThreadPool> {
