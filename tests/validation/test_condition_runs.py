@@ -122,10 +122,10 @@ def test_wall_offset_keeps_the_first_fluid_row_down_under_shifting():
     Verlet, c₀ 15, 0.1 s of flow at 3 mm. Measured: the first row's mean height 1.50 → 2.07 mm
     on the line, 1.50 → 1.45 mm with the offset. Asserted: a lift above Δx/8 on the line, and
     within Δx/16 of the start with the offset."""
-    dx = 0.003
     first_row = {}
     for offset in (0.0, 0.25):
         sim = Simulation(coarse_condition_1(**{**ORDERED, "numerics.integrator": "verlet", "fluid.sound_speed": 15.0, "numerics.wall_offset": offset}))
+        dx = sim.case["numerics.dx"]
         sim.advance_to(0.1)
         p = sim.particles()
         y = np.sort(p["y"][~p["is_wall"]])
