@@ -99,12 +99,29 @@ fn digest(bytes: &[u8]) -> u64 {
     h
 }
 
-fn config_digest(solver: &Solver) -> u64 {
-    let mut c = solver.config.clone();
+/// Configuration fields added after checkpoints of this format were first written, each with
+/// the value that means "as before the field existed". A field at that value is left out of
+/// the digested text, so checkpoints of earlier versions still resume when the new option is
+/// not used. Add a field here when it is added to `SolverConfig` with a neutral default.
+const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0")];
+
+/// The digested text: the configuration's Debug text with the thread settings normalised and
+/// the `ADDED_FIELDS` that hold their neutral value removed.
+fn config_text(config: &crate::config::SolverConfig) -> String {
+    let mut c = config.clone();
     c.threads = 0; // the thread count may change between save and restore
     c.adaptive_threads = true;
     // Debug prints every float in its shortest round-trip form, so equal configs give equal text.
-    digest(format!("{c:?}").as_bytes())
+    let mut text = format!("{c:?}");
+    for (name, neutral) in ADDED_FIELDS {
+        // Debug writes every field but the first as ", name: value"
+        text = text.replacen(&format!(", {name}: {neutral},"), ",", 1);
+    }
+    text
+}
+
+fn config_digest(solver: &Solver) -> u64 {
+    digest(config_text(&solver.config).as_bytes())
 }
 
 impl Solver {
@@ -235,6 +252,23 @@ impl Solver {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn added_fields_at_their_neutral_value_leave_the_digested_text_alone() {
+        let mut c = crate::config::SolverConfig::with_dx(0.003);
+        let full = format!("{c:?}");
+        for (name, _) in super::ADDED_FIELDS {
+            assert!(full.contains(&format!(", {name}: ")), "{name} is not a field of SolverConfig");
+        }
+        let text = super::config_text(&c);
+        assert!(!text.contains("wall_offset"), "{text}");
+        assert_eq!(text.len() + ", wall_offset: 0.0".len(), full.len());
+        // a value other than the neutral one is part of the digest
+        c.wall_offset = 0.25;
+        let moved = super::config_text(&c);
+        assert!(moved.contains(", wall_offset: 0.25,"), "{moved}");
+        assert_ne!(super::digest(moved.as_bytes()), super::digest(text.as_bytes()));
+    }
+
     #[test]
     fn digest_is_fnv1a() {
         // FNV-1a 64 test vectors
