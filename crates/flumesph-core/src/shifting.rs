@@ -27,7 +27,6 @@ pub fn apply(a_h: Real, surface: Real, u: Real, v: Real, grad_c: [Real; 2], rate
     let (sx, sy) = (s * grad_c[0], s * grad_c[1]);
     rates.vx += sx;
     rates.vy += sy;
-    rates.shift = [sx, sy];
     rates.ax += sx * rates.grad[0] + sy * rates.grad[1];
     rates.ay += sx * rates.grad[2] + sy * rates.grad[3];
 }
