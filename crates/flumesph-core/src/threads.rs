@@ -40,6 +40,8 @@ pub struct Threads {
     /// [full, single]; one entry when the full pool has one thread or adaptation is off.
     pools: Vec<Arc<ThreadPool>>,
     active: usize,
+    /// Steps on the active pool since the last trial (starts at the interval, so the first
+    /// trial comes as soon as WARM segments are measured).
     since_explore: u64,
     /// Steps between trials now: EXPLORE_EVERY, doubled by each trial lost, up to EXPLORE_MAX.
     explore_every: u64,
@@ -47,7 +49,6 @@ pub struct Threads {
     recent: Vec<f64>,
     /// Time per step of the current trial's segments, s.
     trial: Vec<f64>,
-    explored: bool,
     /// Steps and seconds of a segment still being assembled from pieces, per pool: a drive
     /// ended by a time target or by the caller's wall budget (100 ms between signal checks)
     /// hands over a short piece, and at ~2 ms a step every segment is cut that way.
@@ -74,7 +75,7 @@ impl Threads {
         if adaptive && threads > 1 {
             pools.push(build(1)?);
         }
-        Ok(Threads { pools, active: 0, since_explore: 0, explore_every: EXPLORE_EVERY, recent: Vec::new(), trial: Vec::new(), explored: false, pending: [(0, 0.0); 2], steps_run: [0; 2] })
+        Ok(Threads { pools, active: 0, since_explore: EXPLORE_EVERY, explore_every: EXPLORE_EVERY, recent: Vec::new(), trial: Vec::new(), pending: [(0, 0.0); 2], steps_run: [0; 2] })
     }
 
     /// Threads of the full pool.
@@ -101,7 +102,7 @@ impl Threads {
     fn trial_due(&self) -> bool {
         self.pools.len() > 1
             && (!self.trial.is_empty()
-                || (self.recent.len() >= WARM && (!self.explored || self.since_explore >= self.explore_every)))
+                || (self.recent.len() >= WARM && self.since_explore >= self.explore_every))
     }
 
     /// The pool (index) and the number of steps of the next segment (what is left of it
@@ -156,7 +157,6 @@ impl Threads {
         self.trial.clear();
         self.pending = [(0, 0.0); 2];
         self.since_explore = 0;
-        self.explored = true;
     }
 }
 
@@ -231,7 +231,7 @@ mod tests {
             steps += piece;
         }
         assert_eq!(t.active_threads(), 2);
-        assert!(t.explored);
+        assert!(t.fallback_steps() >= TRIAL as u64 * SEGMENT, "no trial ran");
         assert_eq!(t.fallback_steps(), on_single);
         // trials only: TRIAL segments per EXPLORE_EVERY steps at first (≈ 3 %), then fewer
         // as the interval doubles up to EXPLORE_MAX (≈ 0.4 %)
