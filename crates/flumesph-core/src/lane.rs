@@ -10,7 +10,6 @@ pub trait Lane:
     + Default
     + Send
     + Sync
-    + PartialOrd
     + std::fmt::Debug
     + Add<Output = Self>
     + Sub<Output = Self>
@@ -19,16 +18,20 @@ pub trait Lane:
     + Neg<Output = Self>
     + AddAssign
     + SubAssign
-    + std::iter::Sum
     + 'static
 {
     const ZERO: Self;
     fn of(x: f64) -> Self;
-    fn to_f64(self) -> f64;
     fn mul_add(self, a: Self, b: Self) -> Self;
     fn sqrt(self) -> Self;
     fn max(self, other: Self) -> Self;
     fn abs(self) -> Self;
+    /// `if self < rhs { then } else { other }`, lane by lane (a blend for vector types).
+    fn select_lt(self, rhs: Self, then: Self, other: Self) -> Self;
+    /// The sum of the lanes, in f64 (the value itself for a scalar).
+    fn lanes_sum(self) -> f64;
+    /// The largest lane, in f64 (the value itself for a scalar).
+    fn lanes_max(self) -> f64;
 }
 
 macro_rules! lane {
@@ -38,10 +41,6 @@ macro_rules! lane {
             #[inline(always)]
             fn of(x: f64) -> Self {
                 x as $t
-            }
-            #[inline(always)]
-            fn to_f64(self) -> f64 {
-                self as f64
             }
             #[inline(always)]
             fn mul_add(self, a: Self, b: Self) -> Self {
@@ -59,9 +58,142 @@ macro_rules! lane {
             fn abs(self) -> Self {
                 <$t>::abs(self)
             }
+            #[inline(always)]
+            fn select_lt(self, rhs: Self, then: Self, other: Self) -> Self {
+                if self < rhs {
+                    then
+                } else {
+                    other
+                }
+            }
+            #[inline(always)]
+            fn lanes_sum(self) -> f64 {
+                self as f64
+            }
+            #[inline(always)]
+            fn lanes_max(self) -> f64 {
+                self as f64
+            }
         }
     };
 }
 
 lane!(f64);
 lane!(f32);
+
+/// Sixteen f32 lanes in one AVX-512 register: the mixed loop's `Lane` where the processor
+/// has AVX-512 (`forces::mixed`), so that one "lane" of the generic pair arithmetic is a
+/// whole block of 16 neighbours, written as vector instructions rather than left to the
+/// compiler's vectoriser.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+pub mod x16 {
+    use super::Lane;
+    use std::arch::x86_64::*;
+    use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+
+    #[derive(Clone, Copy, Debug)]
+    #[repr(transparent)]
+    pub struct F32x16(pub __m512);
+
+    // SAFETY (every `unsafe` below): AVX-512F is enabled at compile time (cfg above), and
+    // these intrinsics only read and write registers.
+    impl Default for F32x16 {
+        #[inline(always)]
+        fn default() -> Self {
+            Self::ZERO
+        }
+    }
+
+    impl F32x16 {
+        #[inline(always)]
+        pub fn splat(x: f32) -> Self {
+            F32x16(unsafe { _mm512_set1_ps(x) })
+        }
+        #[inline(always)]
+        pub fn lanes(self) -> [f32; 16] {
+            // SAFETY: __m512 and [f32; 16] have the same size and any bits are valid f32.
+            unsafe { std::mem::transmute::<__m512, [f32; 16]>(self.0) }
+        }
+    }
+
+    macro_rules! binop {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for F32x16 {
+                type Output = Self;
+                #[inline(always)]
+                fn $f(self, rhs: Self) -> Self {
+                    F32x16(unsafe { $intr(self.0, rhs.0) })
+                }
+            }
+        };
+    }
+    binop!(Add, add, _mm512_add_ps);
+    binop!(Sub, sub, _mm512_sub_ps);
+    binop!(Mul, mul, _mm512_mul_ps);
+    binop!(Div, div, _mm512_div_ps);
+
+    impl Neg for F32x16 {
+        type Output = Self;
+        #[inline(always)]
+        fn neg(self) -> Self {
+            F32x16(unsafe { _mm512_sub_ps(_mm512_setzero_ps(), self.0) })
+        }
+    }
+    impl AddAssign for F32x16 {
+        #[inline(always)]
+        fn add_assign(&mut self, rhs: Self) {
+            *self = *self + rhs;
+        }
+    }
+    impl SubAssign for F32x16 {
+        #[inline(always)]
+        fn sub_assign(&mut self, rhs: Self) {
+            *self = *self - rhs;
+        }
+    }
+
+    impl Lane for F32x16 {
+        // SAFETY: all-zero bits are 16 lanes of +0.0.
+        const ZERO: Self = F32x16(unsafe { std::mem::transmute::<[f32; 16], __m512>([0.0; 16]) });
+        #[inline(always)]
+        fn of(x: f64) -> Self {
+            Self::splat(x as f32)
+        }
+        #[inline(always)]
+        fn mul_add(self, a: Self, b: Self) -> Self {
+            F32x16(unsafe { _mm512_fmadd_ps(self.0, a.0, b.0) })
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            F32x16(unsafe { _mm512_sqrt_ps(self.0) })
+        }
+        #[inline(always)]
+        fn max(self, other: Self) -> Self {
+            F32x16(unsafe { _mm512_max_ps(self.0, other.0) })
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            F32x16(unsafe { _mm512_abs_ps(self.0) })
+        }
+        #[inline(always)]
+        fn select_lt(self, rhs: Self, then: Self, other: Self) -> Self {
+            unsafe {
+                let m = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(self.0, rhs.0);
+                F32x16(_mm512_mask_blend_ps(m, other.0, then.0))
+            }
+        }
+        #[inline(always)]
+        fn lanes_sum(self) -> f64 {
+            // Both halves widened to f64, added, then a tree sum in f64.
+            unsafe {
+                let lo = _mm512_cvtps_pd(_mm512_castps512_ps256(self.0));
+                let hi = _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(self.0))));
+                _mm512_reduce_add_pd(_mm512_add_pd(lo, hi))
+            }
+        }
+        #[inline(always)]
+        fn lanes_max(self) -> f64 {
+            unsafe { _mm512_reduce_max_ps(self.0) as f64 }
+        }
+    }
+}

@@ -7,11 +7,7 @@ use crate::lane::Lane;
 /// R_a, m⁵/(kg s²).
 #[inline(always)]
 pub fn coefficient<F: Lane>(p_over_rho2: F) -> F {
-    if p_over_rho2 < F::ZERO {
-        F::of(-0.2) * p_over_rho2
-    } else {
-        F::of(0.01) * p_over_rho2
-    }
+    p_over_rho2.select_lt(F::ZERO, F::of(-0.2), F::of(0.01)) * p_over_rho2
 }
 
 /// f_ab⁴ = (W_ab/W(Δx))⁴.

@@ -354,25 +354,36 @@ fn mixed_precision_matches_the_f64_reference() {
             forces::pack(&p, s.eos(), &mut d64);
             let mut d32 = forces::mixed::MixedData::default();
             forces::mixed::pack(&p, s.eos(), &mut d32);
-            let (mut r64, mut r32) = (Vec::new(), Vec::new());
-            forces::evaluate(&params, &list, &d64[..], &mut r64);
-            forces::evaluate(&params, &list, &d32, &mut r32);
-            let fields: [(&str, fn(&forces::Rates) -> Real); 8] = [
-                ("ax", |r| r.ax),
-                ("ay", |r| r.ay),
-                ("drho", |r| r.drho),
-                ("du/dx", |r| r.grad[0]),
-                ("du/dy", |r| r.grad[1]),
-                ("dv/dy", |r| r.grad[3]),
-                ("div_r", |r| r.div_r),
-                ("mu_max", |r| r.mu_max),
-            ];
-            for (name, get) in fields {
-                let scale = rms(r64.iter().map(get));
-                assert!(scale > 0.0, "{name}: zero field");
-                let worst = r64.iter().zip(&r32).map(|(a, b)| (get(a) - get(b)).abs()).fold(0.0, Real::max) / scale;
-                eprintln!("{kind:?} periodic={periodic} {name}: max error {worst:.2e} of rms");
-                assert!(worst < 1e-5, "{kind:?} periodic={periodic} {name}: max error {worst:.2e} of rms");
+            // As configured (laminar + SPS + diffusion), and with artificial viscosity and
+            // the tensile correction in place of the laminar term.
+            let mut pa = params;
+            (pa.laminar, pa.artificial_alpha, pa.tensile) = (false, 0.1, true);
+            let mut r32 = Vec::new();
+            for (terms, pv) in [("laminar", params), ("artificial+tensile", pa)] {
+                let (mut r64, mut r8) = (Vec::new(), Vec::new());
+                forces::evaluate(&pv, &list, &d64[..], &mut r64);
+                forces::evaluate(&pv, &list, &d32, &mut r32);
+                // The portable 8-lane loop too, where `evaluate` picked the AVX-512 one.
+                forces::evaluate_with(&pv, &list, &d32, forces::mixed::lanes8_fn(&pv), &mut r8);
+                let fields: [(&str, fn(&forces::Rates) -> Real); 8] = [
+                    ("ax", |r| r.ax),
+                    ("ay", |r| r.ay),
+                    ("drho", |r| r.drho),
+                    ("du/dx", |r| r.grad[0]),
+                    ("du/dy", |r| r.grad[1]),
+                    ("dv/dy", |r| r.grad[3]),
+                    ("div_r", |r| r.div_r),
+                    ("mu_max", |r| r.mu_max),
+                ];
+                for (name, get) in fields {
+                    let scale = rms(r64.iter().map(get));
+                    assert!(scale > 0.0, "{name}: zero field");
+                    for (lanes, r) in [("fluid_fn", &r32), ("lanes8", &r8)] {
+                        let worst = r64.iter().zip(r).map(|(a, b)| (get(a) - get(b)).abs()).fold(0.0, Real::max) / scale;
+                        eprintln!("{kind:?} periodic={periodic} {terms} {lanes} {name}: max error {worst:.2e} of rms");
+                        assert!(worst < 1e-5, "{kind:?} periodic={periodic} {terms} {lanes} {name}: max error {worst:.2e} of rms");
+                    }
+                }
             }
             // dr/dt stays the f64 velocity exactly (no XSPH, no shifting here).
             for (k, r) in r32.iter().enumerate() {

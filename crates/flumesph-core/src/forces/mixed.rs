@@ -15,7 +15,7 @@
 //! about 6e-5 kg/m³ to rounding, 1e-2 of a typical difference). Sums are per-lane f32 over at most a few tens of
 //! terms, summed in f64; the centre particle's own velocity (dr/dt) and position (drag)
 //! stay f64. Everything outside the pair loop (state, EOS, integration, filters) is f64.
-use super::{geometry, pick_terms, terms, Acc, Block, Centre, FluidFn, Geometry, PairData, PairParams, Rates};
+use super::{geometry, lane_geometry, lane_terms, pick_terms, terms, Acc, Block, Centre, FluidFn, Geometry, PairData, PairParams, Rates};
 use crate::eos::Eos;
 use crate::kernel::Shape;
 use crate::state::{ParticleKind, Particles};
@@ -231,14 +231,155 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     acc.finish(p, e[1], e[2], e[3])
 }
 
+/// The 16 fields of 16 records as 16 vectors of 16 lanes: one aligned 512-bit load per
+/// record (a record is one 64-byte line) and a 16 × 16 transpose in four rounds of 16
+/// shuffles (AVX-512F). Columns the caller does not use are dropped by the compiler with
+/// the shuffles of their last round.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+#[inline(always)]
+fn columns16(nb: &[&Packed32; 16]) -> [crate::lane::x16::F32x16; 16] {
+    use crate::lane::x16::F32x16;
+    use std::arch::x86_64::*;
+    // SAFETY: AVX-512F is enabled at compile time (cfg above); every record is 64-byte
+    // aligned (repr align(64)) and 64 bytes long, so each load is one aligned line.
+    unsafe {
+        let r: [__m512; 16] = std::array::from_fn(|k| _mm512_load_ps(nb[k].f.as_ptr()));
+        // Round 1: pairs of rows interleaved within each 128-bit lane.
+        let t: [__m512; 16] = std::array::from_fn(|i| {
+            let (a, b) = (r[i & !1], r[i | 1]);
+            if i % 2 == 0 {
+                _mm512_unpacklo_ps(a, b)
+            } else {
+                _mm512_unpackhi_ps(a, b)
+            }
+        });
+        // Round 2: u[4g + j], 128-bit lane k = rows 4g..4g+4 of field 4k + j.
+        let u: [__m512; 16] = std::array::from_fn(|i| {
+            let (g, j) = (i / 4, i % 4);
+            let (a, b) = (t[4 * g + j / 2], t[4 * g + 2 + j / 2]);
+            if j % 2 == 0 {
+                _mm512_shuffle_ps::<0x44>(a, b)
+            } else {
+                _mm512_shuffle_ps::<0xEE>(a, b)
+            }
+        });
+        // Rounds 3 and 4: the four row groups' 128-bit lanes gathered per field.
+        let mut out = [F32x16(_mm512_setzero_ps()); 16];
+        for j in 0..4 {
+            let a = _mm512_shuffle_f32x4::<0x88>(u[j], u[4 + j]);
+            let b = _mm512_shuffle_f32x4::<0xDD>(u[j], u[4 + j]);
+            let c = _mm512_shuffle_f32x4::<0x88>(u[8 + j], u[12 + j]);
+            let d = _mm512_shuffle_f32x4::<0xDD>(u[8 + j], u[12 + j]);
+            out[j] = F32x16(_mm512_shuffle_f32x4::<0x88>(a, c));
+            out[8 + j] = F32x16(_mm512_shuffle_f32x4::<0xDD>(a, c));
+            out[4 + j] = F32x16(_mm512_shuffle_f32x4::<0x88>(b, d));
+            out[12 + j] = F32x16(_mm512_shuffle_f32x4::<0xDD>(b, d));
+        }
+        out
+    }
+}
+
+/// The f32 pair loop of fluid particle a with one AVX-512 register per field: each block
+/// of 16 neighbours is a single "lane" of the generic pair arithmetic (`super::lane_geometry`,
+/// `super::lane_terms`), so the same source as the 8-lane loop runs as vector code.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+#[inline(always)]
+fn fluid_particle16<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
+    p: &PairParams,
+    data: &MixedData,
+    a: usize,
+    nbrs: &[u32],
+) -> Rates {
+    use crate::lane::{x16::F32x16 as W, Lane};
+    let recs = &data.recs;
+    let af = &recs[a].f;
+    let s = W::splat;
+    let centre = Centre::new(p, s(af[U]), s(af[V]), s(af[RHO]), s(af[PRHO2]), s(af[TENS]), s(af[C]), [s(af[TXX]), s(af[TXY]), s(af[TYY])]);
+    let mut acc = Acc::<W, 1>::new();
+    let (lh, ll, half) = match p.periodic.length {
+        Some(len) => {
+            let (h, l) = split(len);
+            (h, l, (0.5 * len) as f32)
+        }
+        None => (0.0, 0.0, f32::INFINITY),
+    };
+    let (lh, ll, half, neg_half, zero) = (s(lh), s(ll), s(half), s(-half), W::ZERO);
+    let (axh, axl, ayh, ayl) = (s(af[XH]), s(af[XL]), s(af[YH]), s(af[YL]));
+    let rho0 = s(p.rho0 as f32);
+    // A massless dummy 1 km above pads the last block: outside the support, adds zero.
+    let mut dummy = Packed32::default();
+    dummy.f[XH] = af[XH];
+    dummy.f[YH] = af[YH] + 1.0e3;
+    dummy.f[RHO] = af[RHO];
+    dummy.f[C] = af[C];
+    // Every index is checked once here, so the gathers below need no bounds checks
+    // (those checks and the padding branches were ≈ 5 % of the loop).
+    assert!(nbrs.iter().all(|&b| (b as usize) < recs.len()), "neighbour index out of range");
+    let full = nbrs.chunks_exact(16);
+    let tail = full.remainder();
+    let blocks = full.map(|c| -> [&Packed32; 16] {
+        // SAFETY: every index in `nbrs` was checked against `recs.len()` above.
+        std::array::from_fn(|k| unsafe { recs.get_unchecked(c[k] as usize) })
+    });
+    let last = (!tail.is_empty()).then(|| -> [&Packed32; 16] {
+        std::array::from_fn(|k| if k < tail.len() { &recs[tail[k] as usize] } else { &dummy })
+    });
+    for nb in blocks.chain(last) {
+        let col = columns16(&nb);
+        let (bxh, bxl) = (col[XH], col[XL]);
+        let d = axh - bxh;
+        // Shift whichever particle lies near the end of the period (as the 8-lane loop).
+        let (sa, sla) = (half.select_lt(d, lh, zero), half.select_lt(d, ll, zero));
+        let (sb, slb) = (d.select_lt(neg_half, lh, zero), d.select_lt(neg_half, ll, zero));
+        let dx = ((axh - sa) - (bxh - sb)) + ((axl - sla) - (bxl - slb));
+        let dy = (ayh - col[YH]) + (ayl - col[YL]);
+        let rho = rho0 + col[RHO];
+        let blk = Block::<W, 1> {
+            dx: [dx],
+            dy: [dy],
+            u: [col[U]],
+            v: [col[V]],
+            rho: [rho],
+            rho_dev: [col[RHO]],
+            mass: [col[MASS]],
+            p_rho2: [col[PRHO2]],
+            vol: [col[VOL]],
+            c: [col[C]],
+            txx: [col[TXX]],
+            txy: [col[TXY]],
+            tyy: [col[TYY]],
+            fluid: [col[FLUID]],
+        };
+        let geo = lane_geometry::<W, K>(&centre, dx, dy, rho);
+        lane_terms::<W, 1, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(&centre, &blk, 0, geo, &mut acc);
+    }
+    let e = &data.exact[a];
+    acc.finish(p, e[1], e[2], e[3])
+}
+
+/// The portable 8-lane f32 loop for the configured terms (what `fluid_fn` picks without
+/// AVX-512; public so that tests cover it on every machine).
+pub fn lanes8_fn(p: &PairParams) -> FluidFn<MixedData> {
+    pick_terms!(fluid_particle, p)
+}
+
 impl PairData for MixedData {
     #[inline(always)]
     fn is_fluid(&self, a: usize) -> bool {
         self.recs[a].f[FLUID] > 0.0
     }
 
+    /// The 16-lane AVX-512 loop where the build targets AVX-512F, else the portable
+    /// 8-lane one.
     fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
-        pick_terms!(fluid_particle, p)
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+        {
+            pick_terms!(fluid_particle16, p)
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+        {
+            lanes8_fn(p)
+        }
     }
 
     /// Continuity of a wall particle, in f64 from the exact positions and velocities.

@@ -262,10 +262,15 @@ fn scalar_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
 
 /// Evaluates the rates of every particle.
 pub fn evaluate<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList, data: &D, rates: &mut Vec<Rates>) {
+    evaluate_with(params, list, data, D::fluid_fn(params), rates);
+}
+
+/// `evaluate` with a given fluid pair loop (tests run the portable f32 loop with it on
+/// machines whose `fluid_fn` picks the AVX-512 one, `mixed::lanes8_fn`).
+pub fn evaluate_with<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList, data: &D, fluid: FluidFn<D>, rates: &mut Vec<Rates>) {
     let n = list.len();
     rates.resize(n, Rates::default());
     let chunk = crate::neighbours::CHUNK;
-    let fluid = D::fluid_fn(params);
     rates.par_chunks_mut(chunk).zip(list.chunks.par_iter()).for_each(|(out, nchunk)| {
         for (local, r) in out.iter_mut().enumerate() {
             let a = nchunk.start + local;
@@ -566,7 +571,7 @@ impl<F: Lane, const L: usize> Acc<F, L> {
     /// The lanes summed (in f64) into the rates of particle a at (y_a, u_a, v_a).
     #[inline(always)]
     pub fn finish(&self, p: &PairParams, ya: Real, ua: Real, va: Real) -> Rates {
-        let sum = |v: &[F; L]| v.iter().map(|x| x.to_f64()).sum::<Real>();
+        let sum = |v: &[F; L]| v.iter().map(|x| x.lanes_sum()).sum::<Real>();
         let mut out = Rates {
             ax: sum(&self.ax) + p.gravity[0] + p.body_force[0],
             ay: sum(&self.ay) + p.gravity[1] + p.body_force[1],
@@ -575,7 +580,7 @@ impl<F: Lane, const L: usize> Acc<F, L> {
             vy: va + sum(&self.xs_v),
             grad: [sum(&self.g[0]), sum(&self.g[1]), sum(&self.g[2]), sum(&self.g[3])],
             div_r: sum(&self.div_r),
-            mu_max: self.mu_max.iter().fold(0.0, |m: Real, x| m.max(x.to_f64())),
+            mu_max: self.mu_max.iter().fold(0.0, |m: Real, x| m.max(x.lanes_max())),
         };
         if let Some(d) = p.drag {
             out.ax += bed::drag::acceleration(ya, ua, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
@@ -590,7 +595,7 @@ impl<F: Lane, const L: usize> Acc<F, L> {
 /// The kernel and reciprocals of pair (a, lane k of a block): r², W, F, 1/(r²+η²) and
 /// 1/(ρ_a+ρ_b).
 #[inline(always)]
-fn lane_geometry<F: Lane, K: Shape>(a: &Centre<F>, dx: F, dy: F, rho_b: F) -> [F; 5] {
+pub(crate) fn lane_geometry<F: Lane, K: Shape>(a: &Centre<F>, dx: F, dy: F, rho_b: F) -> [F; 5] {
     let c = F::of;
     let r2 = dx.mul_add(dx, dy * dy);
     let r = r2.sqrt();
@@ -611,7 +616,7 @@ fn lane_geometry<F: Lane, K: Shape>(a: &Centre<F>, dx: F, dy: F, rho_b: F) -> [F
 /// `fluid_particle_scalar` (the summation order differs, so results agree with it to
 /// rounding, and are still independent of the thread count).
 #[inline(always)]
-fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
+pub(crate) fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     a: &Centre<F>,
     blk: &Block<F, L>,
     k: usize,
@@ -619,7 +624,6 @@ fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bo
     acc: &mut Acc<F, L>,
 ) {
     let (dx, dy) = (blk.dx[k], blk.dy[k]);
-    let inside = r2 < a.support2;
     let mass = blk.mass[k];
     let du = a.u - blk.u[k];
     let dv = a.v - blk.v[k];
@@ -640,7 +644,7 @@ fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bo
     if ARTIFICIAL {
         let mu = a.h * v_dot_r * inv_r2eta;
         let pi = -a.alpha_av * (a.c + blk.c[k]) * mu * inv_rho_sum;
-        pterm += if v_dot_r < F::ZERO { pi } else { F::ZERO };
+        pterm += v_dot_r.select_lt(F::ZERO, pi, F::ZERO);
     }
     let mut cx = -pterm;
     let mut cy = -pterm;
@@ -672,7 +676,7 @@ fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bo
         acc.gc[1][k] = blk.vol[k].mul_add(fdy, acc.gc[1][k]);
     }
     let mu = (a.h * v_dot_r * inv_r2eta).abs();
-    acc.mu_max[k] = acc.mu_max[k].max(if inside { mu } else { F::ZERO });
+    acc.mu_max[k] = acc.mu_max[k].max(r2.select_lt(a.support2, mu, F::ZERO));
     if a.xsph {
         let wx = xsph::pair_weight(a.eps, mass * blk.fluid[k], a.rho, blk.rho[k], w);
         acc.xs_u[k] -= wx * du;

@@ -96,13 +96,12 @@ impl Shape for CubicSplineShape {
     fn w_f<F: Lane>(q: F, inv_q: F) -> (F, F) {
         let c = F::of;
         let t = (c(2.0) - q).max(F::ZERO);
-        let inner = q < c(1.0);
         let q2 = q * q;
         let w_in = q2.mul_add(c(0.75).mul_add(q, c(-1.5)), c(1.0));
         let f_in = c(2.25).mul_add(q, c(-3.0));
         let w_out = c(0.25) * t * t * t;
         let f_out = c(-0.75) * t * t * inv_q;
-        (if inner { w_in } else { w_out }, if inner { f_in } else { f_out })
+        (q.select_lt(c(1.0), w_in, w_out), q.select_lt(c(1.0), f_in, f_out))
     }
 }
 
