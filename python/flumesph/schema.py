@@ -97,7 +97,7 @@ FIELDS: tuple[Field, ...] = (
     F("numerics.density_band", "float", 0.2, "-", "A density outside ρ₀(1 ± band) is reported as a blow-up.", low=0.0, low_open=True, high=10.0),
     F("numerics.adaptive_threads", "bool", True, "", "Measure the thread pool against a single thread during the run and use the faster (a busy machine can make one thread faster); results are the same bits either way."),
     F("numerics.threads", "int", 0, "-", "Worker threads (0: all cores).", low=0, high=1024),
-    F("numerics.precision", "choice", "f64", "", "Arithmetic of the pair loop: f64 everywhere (the paper's double precision), or mixed: the pair terms in f32 (8 lanes) with separations from hi/lo f32 pairs of the positions (about 1e-9 m) and state, EOS, integration and filters in f64 (docs/performance.md: speed and effect on the results).", choices=("f64", "mixed")),
+    F("numerics.precision", "choice", "f64", "", "Arithmetic of the pair loop: f64 everywhere (the paper's double precision), or mixed: the pair terms in f32 (16 lanes per AVX-512 register where the build targets AVX-512, else 8) with separations from hi/lo f32 pairs of the positions (about 1e-9 m) and state, EOS, integration and filters in f64 (docs/performance.md: speed and effect on the results).", choices=("f64", "mixed")),
     # turbulence
     F("turbulence.model", "choice", "none", "", "Sub-particle-scale closure.", choices=("none", "smagorinsky", "mixing-length")),
     F("turbulence.smagorinsky_cs", "float", 0.12, "-", "Smagorinsky constant C_s.", low=0.0, high=10.0),
