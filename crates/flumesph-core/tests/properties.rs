@@ -218,7 +218,6 @@ fn neighbour_list_matches_all_pairs_reference() {
     let params = PairParams::new(&s.config, *s.kernel());
     let mut data = Vec::new();
     forces::pack(&s.particles, s.eos(), &mut data);
-    let reference = forces::evaluate_reference(&params, &data);
     // Re-evaluate through the solver's own path on the same state.
     let mut list = flumesph_core::neighbours::NeighbourList::default();
     let mut p = s.particles.clone();
@@ -231,8 +230,6 @@ fn neighbour_list_matches_all_pairs_reference() {
     // rebuild may reorder: compare by id.
     let mut data2 = Vec::new();
     forces::pack(&p, s.eos(), &mut data2);
-    let mut rates = Vec::new();
-    forces::evaluate(&params, &list, &data2[..], &mut rates);
     let pos: std::collections::BTreeMap<u32, usize> = s
         .particles
         .id
@@ -240,18 +237,32 @@ fn neighbour_list_matches_all_pairs_reference() {
         .enumerate()
         .map(|(k, &id)| (id, k))
         .collect();
-    for (k, &id) in p.id.iter().enumerate() {
-        let r = &reference[pos[&id]];
-        let q = &rates[k];
-        for (a, b) in [
-            (r.ax, q.ax),
-            (r.ay, q.ay),
-            (r.drho, q.drho),
-            (r.grad[1], q.grad[1]),
-            (r.vx, q.vx),
-            (r.vy, q.vy),
-        ] {
-            assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "{a} vs {b}");
+    // As configured (laminar, SPS, diffusion, shifting); with artificial viscosity and the
+    // tensile correction instead of the laminar term; and with shifting off (the f64
+    // loop's EXTRAS = false).
+    let mut artificial = params;
+    (artificial.laminar, artificial.artificial_alpha, artificial.tensile) = (false, 0.1, true);
+    let mut plain = params;
+    plain.shift_ah = 0.0;
+    for (terms, pv) in [("configured", params), ("artificial+tensile", artificial), ("no shifting", plain)] {
+        let reference = forces::evaluate_reference(&pv, &data);
+        let mut rates = Vec::new();
+        forces::evaluate(&pv, &list, &data2[..], &mut rates);
+        for (k, &id) in p.id.iter().enumerate() {
+            let r = &reference[pos[&id]];
+            let q = &rates[k];
+            for (a, b) in [
+                (r.ax, q.ax),
+                (r.ay, q.ay),
+                (r.drho, q.drho),
+                (r.grad[1], q.grad[1]),
+                (r.div_r, q.div_r),
+                (r.mu_max, q.mu_max),
+                (r.vx, q.vx),
+                (r.vy, q.vy),
+            ] {
+                assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "{terms}: {a} vs {b}");
+            }
         }
     }
 }
