@@ -20,6 +20,7 @@ import statistics
 import time
 from typing import Any
 
+from ._core import PAIR_LOOPS
 from .case import Case
 from .simulation import Simulation
 
@@ -41,6 +42,7 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "steps": steps,
         "repeats": repeats,
         "precision": case["numerics.precision"],
+        "pair_loop": PAIR_LOOPS[case["numerics.precision"]],
         "integrator": case["numerics.integrator"],
         "boundary": case["numerics.boundary"],
         "density_diffusion": case["numerics.density_diffusion"],

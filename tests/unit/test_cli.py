@@ -75,6 +75,7 @@ def test_bench_prints_json():
     assert set(b["particle_steps_per_s"]) == {"1", "2"}
     assert all(v > 0 for v in b["particle_steps_per_s"].values())
     assert b["precision"] == "f64" and b["n_particles"] > 0
+    assert b["pair_loop"].startswith("f64, blocks of ")
     assert "forces" in b["stages_s"]["1"]
     assert set(b["run_path_particle_steps_per_s"]) == {"1", "2"}
     assert all(v > 0 for v in b["run_path_particle_steps_per_s"].values())

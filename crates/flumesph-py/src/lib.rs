@@ -220,5 +220,9 @@ impl Solver {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Solver>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    let loops = PyDict::new(m.py());
+    loops.set_item("f64", flumesph_core::forces::PAIR_LOOP_F64)?;
+    loops.set_item("mixed", flumesph_core::forces::PAIR_LOOP_MIXED)?;
+    m.add("PAIR_LOOPS", loops)?;
     Ok(())
 }

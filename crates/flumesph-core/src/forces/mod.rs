@@ -255,6 +255,14 @@ impl PairData for [NeighbourData] {
     }
 }
 
+/// The pair loop the f64 precision runs in this build (reported by `flumesph bench`).
+pub const PAIR_LOOP_F64: &str = "f64, blocks of 4 neighbours";
+/// The pair loop the mixed precision runs in this build (`mixed::MixedData::fluid_fn`).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 16 neighbours (AVX-512)";
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 8 neighbours";
+
 /// The scalar pair loop (reference for tests and for the blocked loop).
 fn scalar_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
     pick_terms!(fluid_particle_scalar, p)
