@@ -6,6 +6,8 @@ use flumesph_core::forces::{self, PairParams};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
 
+mod pair_reference;
+
 /// Deterministic pseudo-random numbers in [0, 1) (64-bit LCG, Knuth's constants).
 struct Lcg(u64);
 impl Lcg {
@@ -204,64 +206,68 @@ fn serial_and_parallel_give_the_same_bits() {
 
 #[test]
 fn neighbour_list_matches_all_pairs_reference() {
-    // The Verlet-list evaluation against the O(N²) sum over every particle: the same
-    // terms, so only summation order differs: agree to 1e-12 relative.
+    // The solver's pair loop (blocked, over the Verlet list) against the O(N²) reference
+    // kept in the test code (tests/pair_reference), on random patches: both kernels, a
+    // closed patch and a periodic strip whose pairs wrap, and four sets of terms. The same
+    // sums in another order: agree to 1e-12 of each value (+ 1e-12 absolute).
     let dx = 1.0e-3;
-    let mut c = config_all_terms(dx, KernelKind::WendlandC2);
-    // with particle shifting (its ∇C sum and its velocity terms); the patch's edges are free
-    // surface (∇·r < 1.5, not shifted), its interior is shifted
-    c.shifting = 2.0;
-    let mut s = Solver::new(c.clone(), random_patch(12, 10, dx, 3)).unwrap();
-    for _ in 0..5 {
-        s.step().unwrap();
-    }
-    let params = PairParams::new(&s.config, *s.kernel());
-    let mut data = Vec::new();
-    forces::pack(&s.particles, s.eos(), &mut data);
-    // Re-evaluate through the solver's own path on the same state.
-    let mut list = flumesph_core::neighbours::NeighbourList::default();
-    let mut p = s.particles.clone();
-    list.rebuild(
-        &mut p,
-        c.support(),
-        c.neighbour_skin,
-        flumesph_core::neighbours::Periodic { length: None },
-    );
-    // rebuild may reorder: compare by id.
-    let mut data2 = Vec::new();
-    forces::pack(&p, s.eos(), &mut data2);
-    let pos: std::collections::BTreeMap<u32, usize> = s
-        .particles
-        .id
-        .iter()
-        .enumerate()
-        .map(|(k, &id)| (id, k))
-        .collect();
-    // As configured (laminar, SPS, diffusion, shifting); with artificial viscosity and the
-    // tensile correction instead of the laminar term; and with shifting off (the f64
-    // loop's EXTRAS = false).
-    let mut artificial = params;
-    (artificial.laminar, artificial.artificial_alpha, artificial.tensile) = (false, 0.1, true);
-    let mut plain = params;
-    plain.shift_ah = 0.0;
-    for (terms, pv) in [("configured", params), ("artificial+tensile", artificial), ("no shifting", plain)] {
-        let reference = forces::evaluate_reference(&pv, &data);
-        let mut rates = Vec::new();
-        forces::evaluate(&pv, &list, &data2[..], &mut rates);
-        for (k, &id) in p.id.iter().enumerate() {
-            let r = &reference[pos[&id]];
-            let q = &rates[k];
-            for (a, b) in [
-                (r.ax, q.ax),
-                (r.ay, q.ay),
-                (r.drho, q.drho),
-                (r.grad[1], q.grad[1]),
-                (r.div_r, q.div_r),
-                (r.mu_max, q.mu_max),
-                (r.vx, q.vx),
-                (r.vy, q.vy),
-            ] {
-                assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "{terms}: {a} vs {b}");
+    for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+        for periodic in [false, true] {
+            let mut c = config_all_terms(dx, kind);
+            // with particle shifting (its ∇C sum and its velocity terms); the patch's edges
+            // are free surface (∇·r below the threshold, not shifted), its interior is shifted
+            c.shifting = 2.0;
+            let (nx, ny) = if periodic { (40, 6) } else { (12, 10) };
+            if periodic {
+                c.periodic_length = Some(nx as Real * dx);
+            }
+            let mut s = Solver::new(c.clone(), random_patch(nx, ny, dx, 3)).unwrap();
+            for _ in 0..5 {
+                s.step().unwrap();
+            }
+            let params = PairParams::new(&s.config, *s.kernel());
+            let mut list = flumesph_core::neighbours::NeighbourList::default();
+            let mut p = s.particles.clone();
+            list.rebuild(&mut p, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: c.periodic_length });
+            let mut data = Vec::new();
+            forces::pack(&p, s.eos(), &mut data);
+            // As configured (laminar, SPS, diffusion, shifting); artificial viscosity and the
+            // tensile correction instead of the laminar term; shifting off (the f64 loop's
+            // EXTRAS = false); XSPH.
+            let mut artificial = params;
+            (artificial.laminar, artificial.artificial_alpha, artificial.tensile) = (false, 0.1, true);
+            let mut plain = params;
+            plain.shift_ah = 0.0;
+            let mut xsph = plain;
+            xsph.xsph_epsilon = 0.3;
+            let shifted = |r: &[forces::Rates]| r.iter().zip(&p.u).filter(|(r, u)| r.vx != **u).count();
+            for (terms, pv) in [("configured", params), ("artificial+tensile", artificial), ("no shifting", plain), ("xsph", xsph)] {
+                let reference = pair_reference::evaluate(&pv, dx, &data);
+                let mut rates = Vec::new();
+                forces::evaluate(&pv, &list, &data[..], &mut rates);
+                if terms == "configured" {
+                    assert!(shifted(&reference) > p.len() / 4, "too few particles shifted to test the shift");
+                }
+                for (k, (r, q)) in reference.iter().zip(&rates).enumerate() {
+                    for (name, a, b) in [
+                        ("ax", r.ax, q.ax),
+                        ("ay", r.ay, q.ay),
+                        ("drho", r.drho, q.drho),
+                        ("du/dx", r.grad[0], q.grad[0]),
+                        ("du/dy", r.grad[1], q.grad[1]),
+                        ("dv/dx", r.grad[2], q.grad[2]),
+                        ("dv/dy", r.grad[3], q.grad[3]),
+                        ("div_r", r.div_r, q.div_r),
+                        ("mu_max", r.mu_max, q.mu_max),
+                        ("vx", r.vx, q.vx),
+                        ("vy", r.vy, q.vy),
+                    ] {
+                        assert!(
+                            (a - b).abs() <= 1e-12 * (1.0 + a.abs()),
+                            "{kind:?} periodic={periodic} {terms}, particle {k} {name}: reference {a} vs {b}"
+                        );
+                    }
+                }
             }
         }
     }

@@ -23,7 +23,7 @@ use crate::kernel::{Kernel, Shape};
 use crate::lane::Lane;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
-use crate::{bed, shifting, tensile, viscosity, xsph, Real};
+use crate::{bed, shifting, tensile, xsph, Real};
 
 /// What the neighbour side of a pair needs, packed so one gather loads it all.
 /// The first eight fields (one 64-byte cache line with the alignment) are all that the
@@ -263,11 +263,6 @@ pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 16 neighbours (AVX-512)";
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 8 neighbours";
 
-/// The scalar pair loop (reference for tests and for the blocked loop).
-fn scalar_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
-    pick_terms!(fluid_particle_scalar, p)
-}
-
 /// Evaluates the rates of every particle.
 pub fn evaluate<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList, data: &D, rates: &mut Vec<Rates>) {
     evaluate_with(params, list, data, D::fluid_fn(params), rates);
@@ -361,109 +356,6 @@ fn wall_particle(p: &PairParams, a: &NeighbourData, nbrs: &[u32], data: &[Neighb
     }
     Rates { drho, ..Rates::default() }
 }
-
-#[inline(always)]
-fn fluid_particle_scalar<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
-    p: &PairParams,
-    data: &[NeighbourData],
-    a: usize,
-    nbrs: &[u32],
-) -> Rates {
-    let a = &data[a];
-    let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
-    let (mut ax, mut ay, mut drho) = (0.0, 0.0, 0.0);
-    let (mut xs_u, mut xs_v) = (0.0, 0.0);
-    let mut grad = [0.0; 4];
-    let mut div_r = 0.0;
-    let mut grad_c = [0.0; 2];
-    let mut mu_max: Real = 0.0;
-    let lam = 4.0 * p.nu0;
-    for &b in nbrs {
-        let nb = &data[b as usize];
-        let dx = p.periodic.dx(a.x, nb.x);
-        let dy = a.y - nb.y;
-        let r2 = dx * dx + dy * dy;
-        if r2 >= p.support2 {
-            continue;
-        }
-        let r = r2.sqrt();
-        let q = r * inv_h;
-        let inv_q = if K::NEEDS_INV_Q { 1.0 / q } else { 0.0 };
-        let (ws, fs) = K::w_f(q, inv_q);
-        let (w, f) = (alpha_w * ws, alpha_f * fs);
-        let du = a.u - nb.u;
-        let dv = a.v - nb.v;
-        let v_dot_r = du * dx + dv * dy;
-        let fdx = f * dx;
-        let fdy = f * dy;
-        let inv_r2eta = 1.0 / (r2 + p.eta2);
-
-        drho += nb.mass * (du * fdx + dv * fdy);
-        if DIFFUSION && nb.is_fluid > 0.0 {
-            let phi = (a.rho - nb.rho) - p.diffusion_hyd * dy;
-            drho += p.diffusion * nb.vol * phi * r2 * f * inv_r2eta;
-        }
-
-        let mut pterm = a.p_rho2 + nb.p_rho2;
-        if TENSILE {
-            pterm += (a.tensile + tensile::coefficient(nb.p_rho2)) * tensile::factor(w, p.inv_w_dx);
-        }
-        if ARTIFICIAL {
-            pterm += viscosity::monaghan_1992::pi_ab(p.artificial_alpha, p.h, v_dot_r, r2, p.eta2, a.c, nb.c, a.rho, nb.rho);
-        }
-        let mut cx = -pterm;
-        let mut cy = -pterm;
-
-        if LAMINAR {
-            // Lo & Shao (viscosity/lo_shao_2002.rs), with the shared 1/(r²+η²).
-            let lv = lam * r2 * f * inv_r2eta / (a.rho + nb.rho);
-            ax += nb.mass * lv * du;
-            ay += nb.mass * lv * dv;
-        }
-        if SPS {
-            let sxx = a.txx + nb.txx;
-            let sxy = a.txy + nb.txy;
-            let syy = a.tyy + nb.tyy;
-            ax += nb.mass * sxy * fdy;
-            ay += nb.mass * sxy * fdx;
-            cx += sxx;
-            cy += syy;
-        }
-        ax += nb.mass * cx * fdx;
-        ay += nb.mass * cy * fdy;
-
-        // ∂u_i/∂x_j = Σ_b V_b (u_i,b − u_i,a) F r_ab,j, with u_b − u_a = −du.
-        let vdu = nb.vol * du;
-        let vdv = nb.vol * dv;
-        grad[0] -= vdu * fdx;
-        grad[1] -= vdu * fdy;
-        grad[2] -= vdv * fdx;
-        grad[3] -= vdv * fdy;
-        div_r -= nb.vol * r2 * f;
-        grad_c[0] += nb.vol * fdx;
-        grad_c[1] += nb.vol * fdy;
-
-        mu_max = mu_max.max((p.h * v_dot_r * inv_r2eta).abs());
-
-        if p.xsph_epsilon > 0.0 && nb.is_fluid > 0.0 {
-            let wx = xsph::pair_weight(p.xsph_epsilon, nb.mass, a.rho, nb.rho, w);
-            xs_u -= wx * du;
-            xs_v -= wx * dv;
-        }
-    }
-    ax += p.gravity[0] + p.body_force[0];
-    ay += p.gravity[1] + p.body_force[1];
-    if let Some(d) = p.drag {
-        ax += bed::drag::acceleration(a.y, a.u, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
-    }
-    let mut out = Rates { ax, ay, drho, vx: a.u + xs_u, vy: a.v + xs_v, grad, div_r, mu_max };
-    if p.shift_ah > 0.0 {
-        shifting::apply(p.shift_ah, p.shift_surface, a.u, a.v, grad_c, &mut out);
-    }
-    out
-}
-
-
 
 /// One neighbour block of the pair loop in struct-of-arrays form: `L` lanes of the
 /// separations r_a − r_b (already minimum-image, in the loop's type F) and of the
@@ -620,9 +512,9 @@ pub(crate) fn lane_geometry<F: Lane, K: Shape>(a: &Centre<F>, dx: F, dy: F, rho_
     [r2, a.alpha_w * ws, a.alpha_f * fs, qs * rho_sum * inv_all, qs * r2eta * inv_all]
 }
 
-/// The pair terms of lane k added to the lane sums: the same sums as
-/// `fluid_particle_scalar` (the summation order differs, so results agree with it to
-/// rounding, and are still independent of the thread count).
+/// The pair terms of lane k added to the lane sums: the sums of the head of this module
+/// (the summation order differs from a plain loop, so results agree with one to rounding,
+/// and are still independent of the thread count).
 #[inline(always)]
 pub(crate) fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     a: &Centre<F>,
@@ -732,8 +624,9 @@ pub(crate) fn terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICI
 ///
 /// The f64 loop keeps its own copy of the pair arithmetic: expressed through the generic
 /// `lane_geometry`/`lane_terms` of the mixed loop it measured 5 % slower (Rust example,
-/// 1 thread: 2.10·10⁶ vs 2.22·10⁶ particle-steps/s). Both are tested against
-/// `fluid_particle_scalar`.
+/// 1 thread: 2.10·10⁶ vs 2.22·10⁶ particle-steps/s). The f64 loop is tested against the
+/// O(N²) reference kept in the test code (tests/pair_reference), the mixed loop against the
+/// f64 loop.
 const LANES: usize = 4;
 
 #[derive(Clone, Copy)]
@@ -797,9 +690,9 @@ fn columns4(nb: &[&NeighbourData; LANES], j: usize) -> [[Real; LANES]; 4] {
     }
 }
 
-/// Same sums as `fluid_particle_scalar`, in blocks of `LANES` neighbours (the summation
-/// order differs, so results agree with it to rounding, and are still independent of the
-/// thread count).
+/// The sums of the head of this module in blocks of `LANES` neighbours (the summation order
+/// differs from a plain loop, so results agree with one to rounding, and are still
+/// independent of the thread count).
 #[inline(always)]
 fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
     p: &PairParams,
@@ -945,24 +838,3 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     }
     out
 }
-
-/// Straightforward O(N²) reference of the same sums, for tests of the optimised path.
-pub fn evaluate_reference(params: &PairParams, data: &[NeighbourData]) -> Vec<Rates> {
-    let n = data.len();
-    (0..n)
-        .map(|a| {
-            let nbrs: Vec<u32> = (0..n as u32)
-                .filter(|&b| {
-                    b as usize != a
-                        && !(data[a].is_fluid == 0.0 && data[b as usize].is_fluid == 0.0)
-                })
-                .collect();
-            if data[a].is_fluid > 0.0 {
-                scalar_fn(params)(params, data, a, &nbrs)
-            } else {
-                wall_particle(params, &data[a], &nbrs, data)
-            }
-        })
-        .collect()
-}
-
