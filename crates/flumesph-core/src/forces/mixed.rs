@@ -15,7 +15,7 @@
 //! about 6e-5 kg/m³ to rounding, 1e-2 of a typical difference). Sums are per-lane f32 over at most a few tens of
 //! terms, summed in f64; the centre particle's own velocity (dr/dt) and position (drag)
 //! stay f64. Everything outside the pair loop (state, EOS, integration, filters) is f64.
-use super::{geometry, lane_geometry, lane_terms, pick_terms, terms, Acc, Block, Centre, FluidFn, Geometry, PairData, PairParams, Rates};
+use super::{geometry, pick_terms, terms, Acc, Block, Centre, FluidFn, Geometry, PairData, PairParams, Rates};
 use crate::eos::Eos;
 use crate::kernel::Shape;
 use crate::state::{ParticleKind, Particles};
@@ -290,6 +290,7 @@ fn fluid_particle16<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const
     a: usize,
     nbrs: &[u32],
 ) -> Rates {
+    use super::{lane_geometry, lane_terms};
     use crate::lane::{x16::F32x16 as W, Lane};
     let recs = &data.recs;
     let af = &recs[a].f;
