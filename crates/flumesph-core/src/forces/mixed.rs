@@ -155,6 +155,30 @@ fn columns(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
     std::array::from_fn(|j| std::array::from_fn(|k| nb[k].f[j]))
 }
 
+/// The period as hi + lo, and half of it for the minimum-image test (no period: 0, 0, ∞).
+#[inline(always)]
+fn period_hi_lo(p: &PairParams) -> (f32, f32, f32) {
+    match p.periodic.length {
+        Some(len) => {
+            let (h, l) = split(len);
+            (h, l, (0.5 * len) as f32)
+        }
+        None => (0.0, 0.0, f32::INFINITY),
+    }
+}
+
+/// The record that pads the last block of centre particle `af`: a massless dummy 1 km
+/// above it, outside the support, so it adds zero.
+#[inline(always)]
+fn padding(af: &[f32; 16]) -> Packed32 {
+    let mut dummy = Packed32::default();
+    dummy.f[XH] = af[XH];
+    dummy.f[YH] = af[YH] + 1.0e3;
+    dummy.f[RHO] = af[RHO];
+    dummy.f[C] = af[C];
+    dummy
+}
+
 /// The f32 blocked pair loop of fluid particle a.
 #[inline(always)]
 fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
@@ -168,21 +192,9 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let rho0 = p.rho0 as f32;
     let centre = Centre::new(p, af[U], af[V], af[RHO], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]]);
     let mut acc = Acc::<f32, L>::new();
-    // The period as hi + lo, and half of it for the minimum-image test.
-    let (lh, ll, half) = match p.periodic.length {
-        Some(len) => {
-            let (h, l) = split(len);
-            (h, l, (0.5 * len) as f32)
-        }
-        None => (0.0, 0.0, f32::INFINITY),
-    };
+    let (lh, ll, half) = period_hi_lo(p);
     let (axh, axl, ayh, ayl) = (af[XH], af[XL], af[YH], af[YL]);
-    // A massless dummy 1 km above pads the last block: outside the support, adds zero.
-    let mut dummy = Packed32::default();
-    dummy.f[XH] = axh;
-    dummy.f[YH] = ayh + 1.0e3;
-    dummy.f[RHO] = af[RHO];
-    dummy.f[C] = af[C];
+    let dummy = padding(af);
     let block = |chunk: &[u32]| {
         let nb: [&Packed32; L] = std::array::from_fn(|k| if k < chunk.len() { &recs[chunk[k] as usize] } else { &dummy });
         let col = columns(&nb);
@@ -297,22 +309,11 @@ fn fluid_particle16<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const
     let s = W::splat;
     let centre = Centre::new(p, s(af[U]), s(af[V]), s(af[RHO]), s(af[PRHO2]), s(af[TENS]), s(af[C]), [s(af[TXX]), s(af[TXY]), s(af[TYY])]);
     let mut acc = Acc::<W, 1>::new();
-    let (lh, ll, half) = match p.periodic.length {
-        Some(len) => {
-            let (h, l) = split(len);
-            (h, l, (0.5 * len) as f32)
-        }
-        None => (0.0, 0.0, f32::INFINITY),
-    };
+    let (lh, ll, half) = period_hi_lo(p);
     let (lh, ll, half, neg_half, zero) = (s(lh), s(ll), s(half), s(-half), W::ZERO);
     let (axh, axl, ayh, ayl) = (s(af[XH]), s(af[XL]), s(af[YH]), s(af[YL]));
     let rho0 = s(p.rho0 as f32);
-    // A massless dummy 1 km above pads the last block: outside the support, adds zero.
-    let mut dummy = Packed32::default();
-    dummy.f[XH] = af[XH];
-    dummy.f[YH] = af[YH] + 1.0e3;
-    dummy.f[RHO] = af[RHO];
-    dummy.f[C] = af[C];
+    let dummy = padding(af);
     // Every index is checked once here, so the gathers below need no bounds checks
     // (those checks and the padding branches were ≈ 5 % of the loop).
     assert!(nbrs.iter().all(|&b| (b as usize) < recs.len()), "neighbour index out of range");
