@@ -109,11 +109,6 @@ pub mod x16 {
         pub fn splat(x: f32) -> Self {
             F32x16(unsafe { _mm512_set1_ps(x) })
         }
-        #[inline(always)]
-        pub fn lanes(self) -> [f32; 16] {
-            // SAFETY: __m512 and [f32; 16] have the same size and any bits are valid f32.
-            unsafe { std::mem::transmute::<__m512, [f32; 16]>(self.0) }
-        }
     }
 
     macro_rules! binop {
