@@ -7,10 +7,12 @@ lowest fluid particle and from the top (weights m/ρ, 1/s):
 - `corrected`: the trace of the same sum times the inverse of Σ_b V_b (r_b − r_a) ⊗ ∇_a W_ab
   (the kernel-gradient correction of Bonet & Lok 1999), exact for any linear velocity field;
 - `du/dy`, the corrected shear, for scale.
-A plain mean near zero with the rows still compacting means the continuity equation is blind
-to the strain (docs/validation.md, the drift of the ordered numerics). The snapshot holds the
-velocity v, not dr/dt, so a particle shift is not in either number. Wendland C2 or cubic
-spline, per the run's case.toml.
+A plain mean near zero while the rows still compact means the continuity equation does not
+see the strain (docs/validation.md, the drift of the ordered numerics). The corrected number
+is not a reliable reference on disordered neighbourhoods: in a run without shifting it read
+an expansion ten times the geometry's (validation.md). The snapshot holds the velocity v, not
+dr/dt, so a particle shift is in neither number. Wendland C2 or cubic spline, per the run's
+case.toml.
 
 Usage: python examples/divergence_check.py RUN_DIR K [K ...]  (snapshot numbers)
 """
