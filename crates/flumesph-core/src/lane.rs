@@ -192,3 +192,116 @@ pub mod x16 {
         }
     }
 }
+
+/// Eight f32 lanes in one AVX2 register: the mixed loop's `Lane` on processors with AVX2
+/// and FMA but without AVX-512, as `x16` is with it.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+pub mod x8 {
+    use super::Lane;
+    use std::arch::x86_64::*;
+    use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+
+    #[derive(Clone, Copy, Debug)]
+    #[repr(transparent)]
+    pub struct F32x8(pub __m256);
+
+    impl Default for F32x8 {
+        #[inline(always)]
+        fn default() -> Self {
+            Self::ZERO
+        }
+    }
+    // SAFETY (every `unsafe` below): AVX2 and FMA are enabled at compile time (cfg above),
+    // and these intrinsics only read and write registers.
+    impl F32x8 {
+        #[inline(always)]
+        pub fn splat(x: f32) -> Self {
+            F32x8(unsafe { _mm256_set1_ps(x) })
+        }
+        #[inline(always)]
+        pub fn from_array(a: [f32; 8]) -> Self {
+            F32x8(unsafe { _mm256_loadu_ps(a.as_ptr()) })
+        }
+    }
+    macro_rules! binop {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for F32x8 {
+                type Output = Self;
+                #[inline(always)]
+                fn $f(self, rhs: Self) -> Self {
+                    F32x8(unsafe { $intr(self.0, rhs.0) })
+                }
+            }
+        };
+    }
+    binop!(Add, add, _mm256_add_ps);
+    binop!(Sub, sub, _mm256_sub_ps);
+    binop!(Mul, mul, _mm256_mul_ps);
+    binop!(Div, div, _mm256_div_ps);
+    impl Neg for F32x8 {
+        type Output = Self;
+        #[inline(always)]
+        fn neg(self) -> Self {
+            F32x8(unsafe { _mm256_xor_ps(self.0, _mm256_set1_ps(-0.0)) })
+        }
+    }
+    impl AddAssign for F32x8 {
+        #[inline(always)]
+        fn add_assign(&mut self, rhs: Self) {
+            *self = *self + rhs;
+        }
+    }
+    impl SubAssign for F32x8 {
+        #[inline(always)]
+        fn sub_assign(&mut self, rhs: Self) {
+            *self = *self - rhs;
+        }
+    }
+    impl Lane for F32x8 {
+        // SAFETY: all-zero bits are 8 lanes of +0.0.
+        const ZERO: Self = F32x8(unsafe { std::mem::transmute::<[f32; 8], __m256>([0.0; 8]) });
+        #[inline(always)]
+        fn of(x: f64) -> Self {
+            Self::splat(x as f32)
+        }
+        #[inline(always)]
+        fn mul_add(self, a: Self, b: Self) -> Self {
+            F32x8(unsafe { _mm256_fmadd_ps(self.0, a.0, b.0) })
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            F32x8(unsafe { _mm256_sqrt_ps(self.0) })
+        }
+        #[inline(always)]
+        fn max(self, other: Self) -> Self {
+            F32x8(unsafe { _mm256_max_ps(self.0, other.0) })
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            F32x8(unsafe { _mm256_andnot_ps(_mm256_set1_ps(-0.0), self.0) })
+        }
+        #[inline(always)]
+        fn select_lt(self, rhs: Self, then: Self, other: Self) -> Self {
+            unsafe {
+                let m = _mm256_cmp_ps::<_CMP_LT_OQ>(self.0, rhs.0);
+                F32x8(_mm256_blendv_ps(other.0, then.0, m))
+            }
+        }
+        #[inline(always)]
+        fn lanes_sum(self) -> f64 {
+            unsafe {
+                let lo = _mm256_cvtps_pd(_mm256_castps256_ps128(self.0));
+                let hi = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(self.0));
+                let s = _mm256_add_pd(lo, hi);
+                let t = _mm_add_pd(_mm256_castpd256_pd128(s), _mm256_extractf128_pd::<1>(s));
+                _mm_cvtsd_f64(_mm_add_sd(t, _mm_unpackhi_pd(t, t)))
+            }
+        }
+        #[inline(always)]
+        fn lanes_max(self) -> f64 {
+            // SAFETY: __m256 and [f32; 8] have the same size, and any bits are valid f32.
+            let a: [f32; 8] = unsafe { std::mem::transmute::<__m256, [f32; 8]>(self.0) };
+            a.iter().fold(f32::NEG_INFINITY, |m, &x| m.max(x)) as f64
+        }
+    }
+}

@@ -380,8 +380,18 @@ fn mixed_precision_matches_the_f64_reference() {
                 let (mut r64, mut r8) = (Vec::new(), Vec::new());
                 forces::evaluate(&pv, &list, &d64[..], &mut r64);
                 forces::evaluate(&pv, &list, &d32, &mut r32);
-                // The portable 8-lane loop too, where `evaluate` picked the AVX-512 one.
+                // The portable 8-lane loop too (and the AVX2 one where the build has AVX2),
+                // whichever `evaluate` picked.
                 forces::evaluate_with(&pv, &list, &d32, forces::mixed::lanes8_fn(&pv), &mut r8);
+                #[allow(unused_mut)]
+                let mut loops = vec![("fluid_fn", &r32), ("lanes8", &r8)];
+                #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+                let mut rv = Vec::new();
+                #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+                {
+                    forces::evaluate_with(&pv, &list, &d32, forces::mixed::wide8_fn(&pv), &mut rv);
+                    loops.push(("wide8", &rv));
+                }
                 let fields: [(&str, fn(&forces::Rates) -> Real); 8] = [
                     ("ax", |r| r.ax),
                     ("ay", |r| r.ay),
@@ -395,7 +405,7 @@ fn mixed_precision_matches_the_f64_reference() {
                 for (name, get) in fields {
                     let scale = rms(r64.iter().map(get));
                     assert!(scale > 0.0, "{name}: zero field");
-                    for (lanes, r) in [("fluid_fn", &r32), ("lanes8", &r8)] {
+                    for &(lanes, r) in &loops {
                         let worst = r64.iter().zip(r).map(|(a, b)| (get(a) - get(b)).abs()).fold(0.0, Real::max) / scale;
                         eprintln!("{kind:?} periodic={periodic} {terms} {lanes} {name}: max error {worst:.2e} of rms");
                         assert!(worst < 1e-5, "{kind:?} periodic={periodic} {terms} {lanes} {name}: max error {worst:.2e} of rms");

@@ -1,9 +1,13 @@
-//! The mixed-precision pair loop (`numerics.precision = "mixed"`): the same pair terms
-//! as the f64 loop (`super::accumulate`, shared source), in f32 with 8 lanes.
+//! The mixed-precision pair loop (`numerics.precision = "mixed"`): the pair terms of
+//! `super::lane_geometry` and `super::lane_terms` in f32. Three forms, picked at compile
+//! time by `fluid_fn`: blocks of 16 neighbours in one AVX-512 register per field
+//! (`lane::x16::F32x16`), blocks of 8 in one AVX2 register (`lane::x8::F32x8`), both through
+//! `fluid_particle_wide`; and, elsewhere, the portable loop over `[f32; 8]` arrays.
 //!
 //! Each particle's neighbour-side data is one 64-byte record of 16 f32 (`Packed32`), so a
-//! block of 8 neighbours is 16 aligned 256-bit loads and two 8 × 8 transposes (AVX),
-//! instead of one scalar load and insert per field and neighbour.
+//! block is one aligned 512-bit load per record and a 16 × 16 transpose (AVX-512), or 16
+//! aligned 256-bit loads and two 8 × 8 transposes (AVX), instead of one scalar load and
+//! insert per field and neighbour.
 //!
 //! Precision: positions are stored as f32 pairs hi + lo (hi = f32(x), lo = f32(x − hi)),
 //! and the separation is formed as (hi_a − hi_b) + (lo_a − lo_b) with the periodic shift
@@ -291,19 +295,58 @@ fn columns16(nb: &[&Packed32; 16]) -> [crate::lane::x16::F32x16; 16] {
     }
 }
 
-/// The f32 pair loop of fluid particle a with one AVX-512 register per field: each block
-/// of 16 neighbours is a single "lane" of the generic pair arithmetic (`super::lane_geometry`,
-/// `super::lane_terms`), so the same source as the 8-lane loop runs as vector code.
+/// An f32 vector `Lane` that holds a whole block of neighbours: `F32x16` (AVX-512) or
+/// `F32x8` (AVX2 + FMA).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+trait Wide: crate::lane::Lane {
+    /// Neighbours per block.
+    const N: usize;
+    fn splat(x: f32) -> Self;
+    /// The 16 fields of the N records `nb` as 16 vectors.
+    fn columns(nb: &[&Packed32]) -> [Self; 16];
+}
+
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+impl Wide for crate::lane::x16::F32x16 {
+    const N: usize = 16;
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Self::splat(x)
+    }
+    #[inline(always)]
+    fn columns(nb: &[&Packed32]) -> [Self; 16] {
+        columns16(nb.try_into().expect("a block of 16"))
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+impl Wide for crate::lane::x8::F32x8 {
+    const N: usize = 8;
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Self::splat(x)
+    }
+    #[inline(always)]
+    fn columns(nb: &[&Packed32]) -> [Self; 16] {
+        let c = columns(nb.try_into().expect("a block of 8"));
+        std::array::from_fn(|j| Self::from_array(c[j]))
+    }
+}
+
+/// The f32 pair loop of fluid particle a with one vector register per field: each block
+/// of `W::N` neighbours is a single "lane" of the generic pair arithmetic
+/// (`super::lane_geometry`, `super::lane_terms`), so the same source as the portable loop
+/// runs as vector code (written for the vector type, not left to the vectoriser: 1.15-1.25×
+/// the portable loop at the same width, performance.md).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
 #[inline(always)]
-fn fluid_particle16<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
+fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     p: &PairParams,
     data: &MixedData,
     a: usize,
     nbrs: &[u32],
 ) -> Rates {
     use super::{lane_geometry, lane_terms};
-    use crate::lane::{x16::F32x16 as W, Lane};
     let recs = &data.recs;
     let af = &recs[a].f;
     let s = W::splat;
@@ -314,20 +357,22 @@ fn fluid_particle16<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const
     let (axh, axl, ayh, ayl) = (s(af[XH]), s(af[XL]), s(af[YH]), s(af[YL]));
     let rho0 = s(p.rho0 as f32);
     let dummy = padding(af);
-    // Every index is checked once here, so the gathers below need no bounds checks
+    // Every index is checked once here, so full blocks are gathered without bounds checks
     // (those checks and the padding branches were ≈ 5 % of the loop).
     assert!(nbrs.iter().all(|&b| (b as usize) < recs.len()), "neighbour index out of range");
-    let full = nbrs.chunks_exact(16);
-    let tail = full.remainder();
-    let blocks = full.map(|c| -> [&Packed32; 16] {
-        // SAFETY: every index in `nbrs` was checked against `recs.len()` above.
-        std::array::from_fn(|k| unsafe { recs.get_unchecked(c[k] as usize) })
-    });
-    let last = (!tail.is_empty()).then(|| -> [&Packed32; 16] {
-        std::array::from_fn(|k| if k < tail.len() { &recs[tail[k] as usize] } else { &dummy })
-    });
-    for nb in blocks.chain(last) {
-        let col = columns16(&nb);
+    let mut nb: [&Packed32; 16] = [&dummy; 16];
+    for chunk in nbrs.chunks(W::N) {
+        if chunk.len() == W::N {
+            for (slot, &b) in nb.iter_mut().zip(chunk) {
+                // SAFETY: every index in `nbrs` was checked against `recs.len()` above.
+                *slot = unsafe { recs.get_unchecked(b as usize) };
+            }
+        } else {
+            for (k, slot) in nb[..W::N].iter_mut().enumerate() {
+                *slot = chunk.get(k).map_or(&dummy, |&b| &recs[b as usize]);
+            }
+        }
+        let col = W::columns(&nb[..W::N]);
         let (bxh, bxl) = (col[XH], col[XL]);
         let d = axh - bxh;
         // Shift whichever particle lies near the end of the period (as the 8-lane loop).
@@ -359,8 +404,39 @@ fn fluid_particle16<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const
     acc.finish(p, e[1], e[2], e[3])
 }
 
+/// The 16-lane loop (AVX-512).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+#[inline(always)]
+fn fluid_particle16<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
+    p: &PairParams,
+    data: &MixedData,
+    a: usize,
+    nbrs: &[u32],
+) -> Rates {
+    fluid_particle_wide::<crate::lane::x16::F32x16, K, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(p, data, a, nbrs)
+}
+
+/// The 8-lane vector loop (AVX2 + FMA).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[inline(always)]
+fn fluid_particle8v<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
+    p: &PairParams,
+    data: &MixedData,
+    a: usize,
+    nbrs: &[u32],
+) -> Rates {
+    fluid_particle_wide::<crate::lane::x8::F32x8, K, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(p, data, a, nbrs)
+}
+
+/// The 8-lane AVX2 loop for the configured terms (what `fluid_fn` picks with AVX2 and FMA
+/// but without AVX-512; public so that tests cover it on AVX-512 machines too).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+pub fn wide8_fn(p: &PairParams) -> FluidFn<MixedData> {
+    pick_terms!(fluid_particle8v, p)
+}
+
 /// The portable 8-lane f32 loop for the configured terms (what `fluid_fn` picks without
-/// AVX-512; public so that tests cover it on every machine).
+/// AVX2 and FMA; public so that tests cover it on every machine).
 pub fn lanes8_fn(p: &PairParams) -> FluidFn<MixedData> {
     pick_terms!(fluid_particle, p)
 }
@@ -378,7 +454,11 @@ impl PairData for MixedData {
         {
             pick_terms!(fluid_particle16, p)
         }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma", not(target_feature = "avx512f")))]
+        {
+            wide8_fn(p)
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
         {
             lanes8_fn(p)
         }

@@ -260,7 +260,9 @@ pub const PAIR_LOOP_F64: &str = "f64, blocks of 4 neighbours";
 /// The pair loop the mixed precision runs in this build (`mixed::MixedData::fluid_fn`).
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 16 neighbours (AVX-512)";
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma", not(target_feature = "avx512f")))]
+pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 8 neighbours (AVX2)";
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
 pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 8 neighbours";
 
 /// Evaluates the rates of every particle.
