@@ -81,6 +81,62 @@ macro_rules! lane {
 lane!(f64);
 lane!(f32);
 
+/// The register type of a vector `Lane` (`x16`, `x8`) and its plain arithmetic: the
+/// struct, `Default`, `splat`, + − × ÷ and the compound assignments, each one intrinsic.
+/// The `Lane` methods, which differ between the widths, are written out per type.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+macro_rules! vector_ops {
+    ($name:ident, $reg:ty, $set1:ident, $add:ident, $sub:ident, $mul:ident, $div:ident) => {
+        #[derive(Clone, Copy, Debug)]
+        #[repr(transparent)]
+        pub struct $name(pub $reg);
+
+        impl Default for $name {
+            #[inline(always)]
+            fn default() -> Self {
+                <Self as super::Lane>::ZERO
+            }
+        }
+
+        impl $name {
+            #[inline(always)]
+            pub fn splat(x: f32) -> Self {
+                // SAFETY: the enclosing module's cfg enables the intrinsic's target feature;
+                // it only writes a register.
+                $name(unsafe { $set1(x) })
+            }
+        }
+
+        vector_ops!(@binop $name, Add, add, $add);
+        vector_ops!(@binop $name, Sub, sub, $sub);
+        vector_ops!(@binop $name, Mul, mul, $mul);
+        vector_ops!(@binop $name, Div, div, $div);
+
+        impl std::ops::AddAssign for $name {
+            #[inline(always)]
+            fn add_assign(&mut self, rhs: Self) {
+                *self = *self + rhs;
+            }
+        }
+        impl std::ops::SubAssign for $name {
+            #[inline(always)]
+            fn sub_assign(&mut self, rhs: Self) {
+                *self = *self - rhs;
+            }
+        }
+    };
+    (@binop $name:ident, $tr:ident, $f:ident, $intr:ident) => {
+        impl std::ops::$tr for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, rhs: Self) -> Self {
+                // SAFETY: as in `splat`; the intrinsic only reads and writes registers.
+                $name(unsafe { $intr(self.0, rhs.0) })
+            }
+        }
+    };
+}
+
 /// Sixteen f32 lanes in one AVX-512 register: the mixed loop's `Lane` where the processor
 /// has AVX-512 (`forces::mixed`), so that one "lane" of the generic pair arithmetic is a
 /// whole block of 16 neighbours, written as vector instructions rather than left to the
@@ -89,61 +145,17 @@ lane!(f32);
 pub mod x16 {
     use super::Lane;
     use std::arch::x86_64::*;
-    use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+    use std::ops::Neg;
 
-    #[derive(Clone, Copy, Debug)]
-    #[repr(transparent)]
-    pub struct F32x16(pub __m512);
+    vector_ops!(F32x16, __m512, _mm512_set1_ps, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps, _mm512_div_ps);
 
     // SAFETY (every `unsafe` below): AVX-512F is enabled at compile time (cfg above), and
     // these intrinsics only read and write registers.
-    impl Default for F32x16 {
-        #[inline(always)]
-        fn default() -> Self {
-            Self::ZERO
-        }
-    }
-
-    impl F32x16 {
-        #[inline(always)]
-        pub fn splat(x: f32) -> Self {
-            F32x16(unsafe { _mm512_set1_ps(x) })
-        }
-    }
-
-    macro_rules! binop {
-        ($tr:ident, $f:ident, $intr:ident) => {
-            impl $tr for F32x16 {
-                type Output = Self;
-                #[inline(always)]
-                fn $f(self, rhs: Self) -> Self {
-                    F32x16(unsafe { $intr(self.0, rhs.0) })
-                }
-            }
-        };
-    }
-    binop!(Add, add, _mm512_add_ps);
-    binop!(Sub, sub, _mm512_sub_ps);
-    binop!(Mul, mul, _mm512_mul_ps);
-    binop!(Div, div, _mm512_div_ps);
-
     impl Neg for F32x16 {
         type Output = Self;
         #[inline(always)]
         fn neg(self) -> Self {
             F32x16(unsafe { _mm512_sub_ps(_mm512_setzero_ps(), self.0) })
-        }
-    }
-    impl AddAssign for F32x16 {
-        #[inline(always)]
-        fn add_assign(&mut self, rhs: Self) {
-            *self = *self + rhs;
-        }
-    }
-    impl SubAssign for F32x16 {
-        #[inline(always)]
-        fn sub_assign(&mut self, rhs: Self) {
-            *self = *self - rhs;
         }
     }
 
@@ -199,62 +211,23 @@ pub mod x16 {
 pub mod x8 {
     use super::Lane;
     use std::arch::x86_64::*;
-    use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+    use std::ops::Neg;
 
-    #[derive(Clone, Copy, Debug)]
-    #[repr(transparent)]
-    pub struct F32x8(pub __m256);
+    vector_ops!(F32x8, __m256, _mm256_set1_ps, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps, _mm256_div_ps);
 
-    impl Default for F32x8 {
-        #[inline(always)]
-        fn default() -> Self {
-            Self::ZERO
-        }
-    }
     // SAFETY (every `unsafe` below): AVX2 and FMA are enabled at compile time (cfg above),
     // and these intrinsics only read and write registers.
     impl F32x8 {
-        #[inline(always)]
-        pub fn splat(x: f32) -> Self {
-            F32x8(unsafe { _mm256_set1_ps(x) })
-        }
         #[inline(always)]
         pub fn from_array(a: [f32; 8]) -> Self {
             F32x8(unsafe { _mm256_loadu_ps(a.as_ptr()) })
         }
     }
-    macro_rules! binop {
-        ($tr:ident, $f:ident, $intr:ident) => {
-            impl $tr for F32x8 {
-                type Output = Self;
-                #[inline(always)]
-                fn $f(self, rhs: Self) -> Self {
-                    F32x8(unsafe { $intr(self.0, rhs.0) })
-                }
-            }
-        };
-    }
-    binop!(Add, add, _mm256_add_ps);
-    binop!(Sub, sub, _mm256_sub_ps);
-    binop!(Mul, mul, _mm256_mul_ps);
-    binop!(Div, div, _mm256_div_ps);
     impl Neg for F32x8 {
         type Output = Self;
         #[inline(always)]
         fn neg(self) -> Self {
             F32x8(unsafe { _mm256_xor_ps(self.0, _mm256_set1_ps(-0.0)) })
-        }
-    }
-    impl AddAssign for F32x8 {
-        #[inline(always)]
-        fn add_assign(&mut self, rhs: Self) {
-            *self = *self + rhs;
-        }
-    }
-    impl SubAssign for F32x8 {
-        #[inline(always)]
-        fn sub_assign(&mut self, rhs: Self) {
-            *self = *self - rhs;
         }
     }
     impl Lane for F32x8 {

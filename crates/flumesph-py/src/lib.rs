@@ -222,7 +222,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     let loops = PyDict::new(m.py());
     loops.set_item("f64", flumesph_core::forces::PAIR_LOOP_F64)?;
-    loops.set_item("mixed", flumesph_core::forces::PAIR_LOOP_MIXED)?;
+    loops.set_item("mixed", flumesph_core::forces::mixed::PAIR_LOOP)?;
     m.add("PAIR_LOOPS", loops)?;
     Ok(())
 }

@@ -301,7 +301,6 @@ fn columns16(nb: &[&Packed32; 16]) -> [crate::lane::x16::F32x16; 16] {
 trait Wide: crate::lane::Lane {
     /// Neighbours per block.
     const N: usize;
-    fn splat(x: f32) -> Self;
     /// The 16 fields of the N records `nb` as 16 vectors.
     fn columns(nb: &[&Packed32]) -> [Self; 16];
 }
@@ -309,10 +308,6 @@ trait Wide: crate::lane::Lane {
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 impl Wide for crate::lane::x16::F32x16 {
     const N: usize = 16;
-    #[inline(always)]
-    fn splat(x: f32) -> Self {
-        Self::splat(x)
-    }
     #[inline(always)]
     fn columns(nb: &[&Packed32]) -> [Self; 16] {
         columns16(nb.try_into().expect("a block of 16"))
@@ -322,10 +317,6 @@ impl Wide for crate::lane::x16::F32x16 {
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
 impl Wide for crate::lane::x8::F32x8 {
     const N: usize = 8;
-    #[inline(always)]
-    fn splat(x: f32) -> Self {
-        Self::splat(x)
-    }
     #[inline(always)]
     fn columns(nb: &[&Packed32]) -> [Self; 16] {
         let c = columns(nb.try_into().expect("a block of 8"));
@@ -349,7 +340,8 @@ fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL:
     use super::{lane_geometry, lane_terms};
     let recs = &data.recs;
     let af = &recs[a].f;
-    let s = W::splat;
+    // f32 → f64 → f32 is exact, so `of` broadcasts the record's value unchanged.
+    let s = |x: f32| W::of(x as f64);
     let centre = Centre::new(p, s(af[U]), s(af[V]), s(af[RHO]), s(af[PRHO2]), s(af[TENS]), s(af[C]), [s(af[TXX]), s(af[TXY]), s(af[TYY])]);
     let mut acc = Acc::<W, 1>::new();
     let (lh, ll, half) = period_hi_lo(p);
@@ -404,35 +396,11 @@ fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL:
     acc.finish(p, e[1], e[2], e[3])
 }
 
-/// The 16-lane loop (AVX-512).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-#[inline(always)]
-fn fluid_particle16<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
-    p: &PairParams,
-    data: &MixedData,
-    a: usize,
-    nbrs: &[u32],
-) -> Rates {
-    fluid_particle_wide::<crate::lane::x16::F32x16, K, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(p, data, a, nbrs)
-}
-
-/// The 8-lane vector loop (AVX2 + FMA).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-#[inline(always)]
-fn fluid_particle8v<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
-    p: &PairParams,
-    data: &MixedData,
-    a: usize,
-    nbrs: &[u32],
-) -> Rates {
-    fluid_particle_wide::<crate::lane::x8::F32x8, K, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(p, data, a, nbrs)
-}
-
 /// The 8-lane AVX2 loop for the configured terms (what `fluid_fn` picks with AVX2 and FMA
 /// but without AVX-512; public so that tests cover it on AVX-512 machines too).
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
 pub fn wide8_fn(p: &PairParams) -> FluidFn<MixedData> {
-    pick_terms!(fluid_particle8v, p)
+    pick_terms!(fluid_particle_wide::<crate::lane::x8::F32x8>, p)
 }
 
 /// The portable 8-lane f32 loop for the configured terms (what `fluid_fn` picks without
@@ -441,18 +409,26 @@ pub fn lanes8_fn(p: &PairParams) -> FluidFn<MixedData> {
     pick_terms!(fluid_particle, p)
 }
 
+/// The pair loop `MixedData::fluid_fn` picks in this build (reported by `flumesph bench`).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+pub const PAIR_LOOP: &str = "f32, blocks of 16 neighbours (AVX-512)";
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma", not(target_feature = "avx512f")))]
+pub const PAIR_LOOP: &str = "f32, blocks of 8 neighbours (AVX2)";
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
+pub const PAIR_LOOP: &str = "f32, blocks of 8 neighbours";
+
 impl PairData for MixedData {
     #[inline(always)]
     fn is_fluid(&self, a: usize) -> bool {
         self.recs[a].f[FLUID] > 0.0
     }
 
-    /// The 16-lane AVX-512 loop where the build targets AVX-512F, else the portable
-    /// 8-lane one.
+    /// The 16-lane loop where the build targets AVX-512F, the 8-lane vector loop where it
+    /// has AVX2 and FMA only, else the portable 8-lane one (`PAIR_LOOP` names the choice).
     fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
         {
-            pick_terms!(fluid_particle16, p)
+            pick_terms!(fluid_particle_wide::<crate::lane::x16::F32x16>, p)
         }
         #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma", not(target_feature = "avx512f")))]
         {

@@ -211,12 +211,13 @@ pub type FluidFn<D> = fn(&PairParams, &D, usize, &[u32]) -> Rates;
 
 /// Expands to the monomorphised `$f::<$k, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION[, extra…]>` for
 /// the configured terms and kernel of `$p`.
-/// `pick_terms!(f, p; extra, …)` appends further const conditions (the f64 loop's EXTRAS).
+/// `pick_terms!(f, p; extra, …)` appends further const conditions (the f64 loop's EXTRAS);
+/// `pick_terms!(f::<W>, p)` puts a type parameter first (the mixed loop's vector type).
 macro_rules! pick_terms {
-    ($f:ident, $p:expr $(; $extra:expr)*) => {{
+    ($f:ident $(::<$w:ty>)?, $p:expr $(; $extra:expr)*) => {{
         macro_rules! by_terms {
             ($k:ty) => {
-                $crate::forces::pick_consts!($f, $k; ; $p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps, $p.diffusion > 0.0 $(, $extra)*)
+                $crate::forces::pick_consts!($f [$($w)?], $k; ; $p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps, $p.diffusion > 0.0 $(, $extra)*)
             };
         }
         match $p.kernel.kind {
@@ -226,15 +227,15 @@ macro_rules! pick_terms {
     }};
 }
 
-/// `pick_terms`' selection, one condition at a time: `pick_consts!(f, kernel; consts chosen
-/// so far; conditions left)` branches on the first condition left.
+/// `pick_terms`' selection, one condition at a time: `pick_consts!(f [leading type], kernel;
+/// consts chosen so far; conditions left)` branches on the first condition left.
 macro_rules! pick_consts {
-    ($f:ident, $k:ty; $($done:expr),*; ) => { $f::<$k, $($done),*> as _ };
-    ($f:ident, $k:ty; $($done:expr),*; $c:expr $(, $rest:expr)*) => {
+    ($f:ident [$($w:ty)?], $k:ty; $($done:expr),*; ) => { $f::<$($w,)? $k, $($done),*> as _ };
+    ($f:ident [$($w:ty)?], $k:ty; $($done:expr),*; $c:expr $(, $rest:expr)*) => {
         if $c {
-            $crate::forces::pick_consts!($f, $k; $($done,)* true; $($rest),*)
+            $crate::forces::pick_consts!($f [$($w)?], $k; $($done,)* true; $($rest),*)
         } else {
-            $crate::forces::pick_consts!($f, $k; $($done,)* false; $($rest),*)
+            $crate::forces::pick_consts!($f [$($w)?], $k; $($done,)* false; $($rest),*)
         }
     };
 }
@@ -257,21 +258,14 @@ impl PairData for [NeighbourData] {
 
 /// The pair loop the f64 precision runs in this build (reported by `flumesph bench`).
 pub const PAIR_LOOP_F64: &str = "f64, blocks of 4 neighbours";
-/// The pair loop the mixed precision runs in this build (`mixed::MixedData::fluid_fn`).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 16 neighbours (AVX-512)";
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma", not(target_feature = "avx512f")))]
-pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 8 neighbours (AVX2)";
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
-pub const PAIR_LOOP_MIXED: &str = "f32, blocks of 8 neighbours";
 
 /// Evaluates the rates of every particle.
 pub fn evaluate<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList, data: &D, rates: &mut Vec<Rates>) {
     evaluate_with(params, list, data, D::fluid_fn(params), rates);
 }
 
-/// `evaluate` with a given fluid pair loop (tests run the portable f32 loop with it on
-/// machines whose `fluid_fn` picks the AVX-512 one, `mixed::lanes8_fn`).
+/// `evaluate` with a given fluid pair loop (tests run the loops that `fluid_fn` does not
+/// pick on this build with it: `mixed::lanes8_fn`, `mixed::wide8_fn`).
 pub fn evaluate_with<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList, data: &D, fluid: FluidFn<D>, rates: &mut Vec<Rates>) {
     let n = list.len();
     rates.resize(n, Rates::default());
