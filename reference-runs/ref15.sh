@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# The 1.5 mm paper-protocol reference of issue 5, target 2, run across sessions.
+#
+# Condition 1 at the paper's Δx = 1.5 mm with the paper's protocol (uniform start at Table 1's
+# 0.28 m/s, predictor-corrector, c0 = 60 m/s, f64, 120 s, statistics over 90-120 s) and the
+# numerics of the fast job (Wendland C2, shifting 2.0, walls Δx/4 below the line, no density
+# filter): see reference-runs/README.md for why these.
+#
+#   reference-runs/ref15.sh start    start afresh in runs/ref15 (refuses if it exists)
+#   reference-runs/ref15.sh resume   continue runs/ref15; if it is absent, first restore it
+#                                    from the committed checkpoint in reference-runs/ref15/
+#   reference-runs/ref15.sh stop     SIGTERM the run, wait for its checkpoint, and copy the
+#                                    newest checkpoint into reference-runs/ref15/ to commit
+#   reference-runs/ref15.sh status   simulated time and step of the newest checkpoint
+#
+# The run goes on in the background (setsid) and logs to runs/ref15.log; a session lasts
+# 3 h, so every session that continues it ends with `stop` and a commit of reference-runs/ref15.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+RUN=runs/ref15
+KEEP=reference-runs/ref15
+# The run imports a frozen copy of the package (runs/refpkg, made at `start` and at a `resume`
+# that restores the run), so that rebuilding the tree's extension cannot touch a running
+# reference; a checkpoint resumes on any build whose solver configuration is the same.
+PKG=runs/refpkg
+flumesph() { PYTHONPATH="$PKG" setsid nohup .venv/bin/python -m flumesph "$@" --no-progress >> runs/ref15.log 2>&1 & }
+freeze() { rm -rf "$PKG"; mkdir -p "$PKG"; cp -r python/flumesph "$PKG/"; }
+SETS=(--set 'numerics.kernel="wendland-c2"' --set numerics.shifting=2.0
+      --set numerics.wall_offset=0.25 --set 'numerics.density_filter="none"'
+      --set time.t_end=120.0 --set statistics.start=90.0 --set output.snapshot_interval=5.0)
+
+running() { pgrep -f "flumesph run (condition-1 --out )?$RUN" >/dev/null; }
+
+newest() { ls "$1"/checkpoint_*.npz 2>/dev/null | sort | tail -n 1 || true; }
+
+case "${1:-}" in
+start)
+    [ -e "$RUN" ] && { echo "$RUN exists: use resume (or remove it)"; exit 2; }
+    mkdir -p runs
+    freeze
+    flumesph run condition-1 --out "$RUN" "${SETS[@]}"
+    echo "started, log runs/ref15.log" ;;
+resume)
+    running && { echo "already running"; exit 0; }
+    if [ ! -e "$RUN/case.toml" ]; then
+        [ -n "$(newest "$KEEP")" ] || { echo "no $RUN and no checkpoint in $KEEP"; exit 2; }
+        mkdir -p "$RUN/checkpoint" "$RUN/snapshots"
+        cp "$KEEP/case.toml" "$RUN/case.toml"
+        cp "$(newest "$KEEP")" "$RUN/checkpoint/"
+        echo "restored $RUN from $(newest "$KEEP")"
+    fi
+    [ -d "$PKG/flumesph" ] || freeze
+    flumesph run "$RUN" --resume
+    echo "resumed, log runs/ref15.log" ;;
+stop)
+    if running; then
+        pkill -TERM -f "flumesph run (condition-1 --out )?$RUN"
+        while running; do sleep 2; done
+    fi
+    mkdir -p "$KEEP"
+    cp "$RUN/case.toml" "$KEEP/case.toml"
+    rm -f "$KEEP"/checkpoint_*.npz
+    cp "$(newest "$RUN/checkpoint")" "$KEEP/"
+    cp "$RUN/timeseries.csv" "$KEEP/timeseries.csv" 2>/dev/null || true
+    echo "kept $(newest "$KEEP"); commit $KEEP" ;;
+status)
+    f=$(newest "$RUN/checkpoint"); [ -n "$f" ] || f=$(newest "$KEEP")
+    [ -n "$f" ] || { echo "no checkpoint"; exit 2; }
+    .venv/bin/python -c "
+import json, sys, numpy as np
+z = np.load(sys.argv[1]); m = json.loads(z['meta'].tobytes().decode())
+r = m['timeseries'][-1] if m['timeseries'] else None
+print(sys.argv[1], 'steps', m['steps'], 'last row', r)" "$f"
+    running && echo running || echo "not running" ;;
+*)
+    sed -n 2,17p "$0"; exit 2 ;;
+esac
