@@ -12,6 +12,7 @@
 #   reference-runs/ref15.sh stop     SIGTERM the run, wait for its checkpoint, and copy the
 #                                    newest checkpoint into reference-runs/ref15/ to commit
 #   reference-runs/ref15.sh status   simulated time and step of the newest checkpoint
+#   reference-runs/ref15.sh paused CMD ...   run CMD with the reference stopped (SIGSTOP), for timings
 #
 # The run goes on in the background (setsid) and logs to runs/ref15.log; a session lasts
 # 3 h, so every session that continues it ends with `stop` and a commit of reference-runs/ref15.
@@ -72,6 +73,12 @@ z = np.load(sys.argv[1]); m = json.loads(z['meta'].tobytes().decode())
 r = m['timeseries'][-1] if m['timeseries'] else None
 print(sys.argv[1], 'steps', m['steps'], 'last row', r)" "$f"
     running && echo running || echo "not running" ;;
+paused)
+    shift
+    pids=$(pgrep -f "flumesph run (condition-1 --out )?$RUN" || true)
+    [ -n "$pids" ] && kill -STOP $pids
+    trap '[ -n "$pids" ] && kill -CONT $pids' EXIT
+    "$@" ;;
 *)
-    sed -n 2,17p "$0"; exit 2 ;;
+    sed -n 2,18p "$0"; exit 2 ;;
 esac
