@@ -10,7 +10,8 @@
 #   reference-runs/ref15.sh resume   continue runs/ref15; if it is absent, first restore it
 #                                    from the committed checkpoint in reference-runs/ref15/
 #   reference-runs/ref15.sh stop     SIGTERM the run, wait for its checkpoint, and copy the
-#                                    newest checkpoint into reference-runs/ref15/ to commit
+#                                    newest checkpoint and the snapshots (every 5 s, ParaView)
+#                                    into reference-runs/ref15/ to commit
 #   reference-runs/ref15.sh status   simulated time and step of the newest checkpoint
 #   reference-runs/ref15.sh paused CMD ...   run CMD with the reference stopped (SIGSTOP), for timings
 #
@@ -48,6 +49,7 @@ resume)
         mkdir -p "$RUN/checkpoint" "$RUN/snapshots"
         cp "$KEEP/case.toml" "$RUN/case.toml"
         cp "$(newest "$KEEP")" "$RUN/checkpoint/"
+        cp "$KEEP"/snapshots/* "$RUN/snapshots/" 2>/dev/null || true
         echo "restored $RUN from $(newest "$KEEP")"
     fi
     [ -d "$PKG/flumesph" ] || freeze
@@ -63,6 +65,8 @@ stop)
     rm -f "$KEEP"/checkpoint_*.npz
     cp "$(newest "$RUN/checkpoint")" "$KEEP/"
     cp "$RUN/timeseries.csv" "$KEEP/timeseries.csv" 2>/dev/null || true
+    mkdir -p "$KEEP/snapshots"
+    cp "$RUN"/snapshots/*.vtp "$RUN"/snapshots/*.pvd "$KEEP/snapshots/" 2>/dev/null || true
     echo "kept $(newest "$KEEP"); commit $KEEP" ;;
 status)
     f=$(newest "$RUN/checkpoint"); [ -n "$f" ] || f=$(newest "$KEEP")
@@ -80,5 +84,5 @@ paused)
     trap '[ -n "$pids" ] && kill -CONT $pids' EXIT
     "$@" ;;
 *)
-    sed -n 2,18p "$0"; exit 2 ;;
+    sed -n 2,22p "$0"; exit 2 ;;
 esac
