@@ -84,5 +84,5 @@ paused)
     trap '[ -n "$pids" ] && kill -CONT $pids' EXIT
     "$@" ;;
 *)
-    sed -n 2,22p "$0"; exit 2 ;;
+    sed -n 2,19p "$0"; exit 2 ;;
 esac
