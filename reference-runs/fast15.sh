@@ -24,7 +24,7 @@ t1=$(date +%s.%N)
 .venv/bin/flumesph report "$NAME" > /dev/null
 t2=$(date +%s.%N)
 python3 -c "import sys; a, b, c = map(float, sys.argv[1:]); print(f'whole job {c - a:.0f} s (run {b - a:.0f} s, report {c - b:.0f} s)')" "$t0" "$t1" "$t2"
-if grep -q '"status": "finished"' runs/ref15/summary.json 2>/dev/null; then
+if grep -q '"status": "completed"' runs/ref15/summary.json 2>/dev/null; then
     .venv/bin/python examples/compare_runs.py runs/ref15 "$NAME"
 else
     echo "runs/ref15 has not finished: no comparison yet"
