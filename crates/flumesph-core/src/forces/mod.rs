@@ -23,6 +23,7 @@ use crate::kernel::{Kernel, Shape};
 use crate::lane::Lane;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
+use crate::viscosity::{lo_shao_2002, monaghan_1992};
 use crate::{bed, shifting, tensile, xsph, Real};
 
 /// What the neighbour side of a pair needs, packed so one gather loads it all.
@@ -538,15 +539,13 @@ pub(crate) fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ART
         pterm += (a.tensile + tensile::coefficient(blk.p_rho2[k])) * tensile::factor(w, a.inv_w_dx);
     }
     if ARTIFICIAL {
-        let mu = a.h * v_dot_r * inv_r2eta;
-        let pi = -a.alpha_av * (a.c + blk.c[k]) * mu * inv_rho_sum;
-        pterm += v_dot_r.select_lt(F::ZERO, pi, F::ZERO);
+        pterm += monaghan_1992::pi_ab(a.alpha_av, a.h, v_dot_r, inv_r2eta, a.c + blk.c[k], inv_rho_sum);
     }
     let mut cx = -pterm;
     let mut cy = -pterm;
     let (mut ex, mut ey) = (F::ZERO, F::ZERO);
     if LAMINAR {
-        let lv = a.lam * r2 * f * inv_r2eta * inv_rho_sum;
+        let lv = lo_shao_2002::pair_factor(a.lam, r2, f, inv_r2eta, inv_rho_sum);
         ex += lv * du;
         ey += lv * dv;
     }
@@ -773,15 +772,13 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
                 pterm += (a.tensile + tensile::coefficient(blk.p_rho2[k])) * tensile::factor(w, p.inv_w_dx);
             }
             if ARTIFICIAL {
-                let mu = p.h * v_dot_r * inv_r2eta;
-                let pi = -p.artificial_alpha * (a.c + blk.c[k]) * mu * inv_rho_sum;
-                pterm += if v_dot_r < 0.0 { pi } else { 0.0 };
+                pterm += monaghan_1992::pi_ab(p.artificial_alpha, p.h, v_dot_r, inv_r2eta, a.c + blk.c[k], inv_rho_sum);
             }
             let mut cx = -pterm;
             let mut cy = -pterm;
             let (mut ex, mut ey) = (0.0, 0.0);
             if LAMINAR {
-                let lv = lam * r2 * f * inv_r2eta * inv_rho_sum;
+                let lv = lo_shao_2002::pair_factor(lam, r2, f, inv_r2eta, inv_rho_sum);
                 ex += lv * du;
                 ey += lv * dv;
             }
