@@ -1,0 +1,57 @@
+"""The reference runs kept across sessions (reference-runs/README.md): the 1.5 mm
+paper-protocol run of issue 5's target 2 takes ≈ 13 h, so it lives on in a committed
+checkpoint. These checks keep it usable: its case is the paper's protocol, the fast job it
+is compared with differs from it in the levers of target 2 and nothing else, and this build
+still resumes its checkpoint (a solver option added without a neutral default would make
+the build refuse it, and the run would have to start again)."""
+import shutil
+from pathlib import Path
+
+import pytest
+
+from flumesph import Case, Simulation
+
+ROOT = Path(__file__).resolve().parents[2] / "reference-runs"
+REF = ROOT / "ref15"
+FAST = ROOT / "fast15"
+
+# Target 2's levers: what the fast job may change against the reference.
+LEVERS = {"initial.velocity", "numerics.integrator", "fluid.sound_speed", "time.t_end", "statistics.start", "output.snapshot_interval"}
+
+
+def case_values(path: Path) -> dict:
+    case = Case.from_toml(path)
+    return {k: case[k] for k in case._values}
+
+
+@pytest.mark.skipif(not (REF / "case.toml").exists(), reason="no reference run committed")
+def test_reference_case_is_the_paper_protocol_at_1_5_mm():
+    c = Case.from_toml(REF / "case.toml")
+    assert c.name == "condition-1"
+    assert c["numerics.dx"] == 0.0015
+    assert c["initial.velocity"] == c["reference.mean_velocity"] == 0.28  # uniform start at Table 1's U
+    assert c["numerics.integrator"] == "predictor-corrector"
+    assert c["fluid.sound_speed"] == 60.0
+    assert c["numerics.precision"] == "f64"
+    assert (c["time.t_end"], c["statistics.start"]) == (120.0, 90.0)
+
+
+@pytest.mark.skipif(not (REF / "case.toml").exists() or not (FAST / "case.toml").exists(), reason="no reference run committed")
+def test_fast_job_differs_from_the_reference_only_in_the_levers():
+    ref, fast = case_values(REF / "case.toml"), case_values(FAST / "case.toml")
+    assert ref.keys() == fast.keys()
+    differ = {k for k in ref if ref[k] != fast[k]}
+    assert differ <= LEVERS, differ - LEVERS
+    assert {"initial.velocity", "numerics.integrator", "fluid.sound_speed"} <= differ
+
+
+@pytest.mark.skipif(not list(REF.glob("checkpoint_*.npz")), reason="no reference checkpoint committed")
+def test_committed_reference_checkpoint_resumes_on_this_build(tmp_path):
+    newest = sorted(REF.glob("checkpoint_*.npz"))[-1]
+    run = tmp_path / "ref15"
+    (run / "checkpoint").mkdir(parents=True)
+    shutil.copy(REF / "case.toml", run / "case.toml")
+    shutil.copy(newest, run / "checkpoint" / newest.name)
+    sim = Simulation.load(run)
+    assert sim.steps == int(newest.stem.split("_")[1])
+    assert 0.0 < sim.time < 120.0
