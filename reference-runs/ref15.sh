@@ -12,6 +12,8 @@
 #   reference-runs/ref15.sh stop     SIGTERM the run, wait for its checkpoint, and copy the
 #                                    newest checkpoint and the snapshots (every 5 s, ParaView)
 #                                    into reference-runs/ref15/ to commit
+#   reference-runs/ref15.sh keep     the same copy without stopping the run (its newest
+#                                    checkpoint, at most checkpoint_interval = 300 s old)
 #   reference-runs/ref15.sh status   simulated time and step of the newest checkpoint
 #   reference-runs/ref15.sh paused CMD ...   run CMD with the reference stopped (SIGSTOP), for timings
 #
@@ -34,6 +36,17 @@ SETS=(--set 'numerics.kernel="wendland-c2"' --set numerics.shifting=2.0
 running() { pgrep -f "flumesph run (condition-1 --out )?$RUN" >/dev/null; }
 
 newest() { ls "$1"/checkpoint_*.npz 2>/dev/null | sort | tail -n 1 || true; }
+
+keep() {
+    mkdir -p "$KEEP"
+    cp "$RUN/case.toml" "$KEEP/case.toml"
+    rm -f "$KEEP"/checkpoint_*.npz
+    cp "$(newest "$RUN/checkpoint")" "$KEEP/"
+    cp "$RUN/timeseries.csv" "$KEEP/timeseries.csv" 2>/dev/null || true
+    mkdir -p "$KEEP/snapshots"
+    cp "$RUN"/snapshots/*.vtp "$RUN"/snapshots/*.pvd "$KEEP/snapshots/" 2>/dev/null || true
+    echo "kept $(newest "$KEEP"); commit $KEEP"
+}
 
 case "${1:-}" in
 start)
@@ -60,14 +73,9 @@ stop)
         pkill -TERM -f "flumesph run (condition-1 --out )?$RUN"
         while running; do sleep 2; done
     fi
-    mkdir -p "$KEEP"
-    cp "$RUN/case.toml" "$KEEP/case.toml"
-    rm -f "$KEEP"/checkpoint_*.npz
-    cp "$(newest "$RUN/checkpoint")" "$KEEP/"
-    cp "$RUN/timeseries.csv" "$KEEP/timeseries.csv" 2>/dev/null || true
-    mkdir -p "$KEEP/snapshots"
-    cp "$RUN"/snapshots/*.vtp "$RUN"/snapshots/*.pvd "$KEEP/snapshots/" 2>/dev/null || true
-    echo "kept $(newest "$KEEP"); commit $KEEP" ;;
+    keep ;;
+keep)
+    keep ;;
 status)
     f=$(newest "$RUN/checkpoint"); [ -n "$f" ] || f=$(newest "$KEEP")
     [ -n "$f" ] || { echo "no checkpoint"; exit 2; }
@@ -84,5 +92,5 @@ paused)
     trap '[ -n "$pids" ] && kill -CONT $pids' EXIT
     "$@" ;;
 *)
-    sed -n 2,19p "$0"; exit 2 ;;
+    sed -n 2,21p "$0"; exit 2 ;;
 esac
