@@ -20,8 +20,14 @@ LEVERS = {"initial.velocity", "numerics.integrator", "fluid.sound_speed", "time.
 
 
 def case_values(path: Path) -> dict:
-    case = Case.from_toml(path)
-    return {k: case[k] for k in case._values}
+    """The case's fields as {"section.field": value}."""
+    flat = {}
+    for section, fields in Case.from_toml(path).to_dict().items():
+        if isinstance(fields, dict):
+            flat.update({f"{section}.{k}": v for k, v in fields.items()})
+        else:
+            flat[section] = fields
+    return flat
 
 
 @pytest.mark.skipif(not (REF / "case.toml").exists(), reason="no reference run committed")

@@ -4,7 +4,7 @@
 //! ν₀ [m²/s] kinematic viscosity; η² = 0.01h² keeps the sum finite as r_ab → 0.
 use crate::lane::Lane;
 
-/// The factor multiplying m_b v_ab for one pair, m³/(kg s), in any lane type. With
+/// The factor multiplying m_b v_ab for one pair, m/(kg s), in any lane type. With
 /// ∇_a W_ab = F r_ab, r_ab·∇_a W_ab = F |r_ab|². The pair loops form the reciprocals
 /// `inv_r2eta` = 1/(|r_ab|²+η²) and `inv_rho_sum` = 1/(ρ_a+ρ_b) from one division that they
 /// share with other terms, so they are passed in; `four_nu0` is 4ν₀.
