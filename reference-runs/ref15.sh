@@ -82,8 +82,8 @@ status)
     .venv/bin/python -c "
 import json, sys, numpy as np
 z = np.load(sys.argv[1]); m = json.loads(z['meta'].tobytes().decode())
-r = m['timeseries'][-1] if m['timeseries'] else None
-print(sys.argv[1], 'steps', m['steps'], 'last row', r)" "$f"
+r = m['timeseries'][-1]  # time_s, steps, dt_s, depth_averaged_velocity_ms, surface_elevation_m, ...
+print(f'{sys.argv[1]}: t = {r[0]:.2f} s of 120, step {m[\"steps\"]}, U = {r[3]:.4f} m/s, surface {1e3 * r[4]:.2f} mm')" "$f"
     running && echo running || echo "not running" ;;
 paused)
     shift
