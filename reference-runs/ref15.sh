@@ -28,7 +28,10 @@ KEEP=reference-runs/ref15
 # reference; a checkpoint resumes on any build whose solver configuration is the same.
 PKG=runs/refpkg
 flumesph() { PYTHONPATH="$PKG" setsid nohup .venv/bin/python -m flumesph "$@" --no-progress >> runs/ref15.log 2>&1 & }
-freeze() { rm -rf "$PKG"; mkdir -p "$PKG"; cp -r python/flumesph "$PKG/"; }
+freeze() {
+    ls python/flumesph/_core*.so >/dev/null 2>&1 || { echo "no built extension in python/flumesph: run make build first"; exit 2; }
+    rm -rf "$PKG"; mkdir -p "$PKG"; cp -r python/flumesph "$PKG/"
+}
 SETS=(--set 'numerics.kernel="wendland-c2"' --set numerics.shifting=2.0
       --set numerics.wall_offset=0.25 --set 'numerics.density_filter="none"'
       --set time.t_end=120.0 --set statistics.start=90.0 --set output.snapshot_interval=5.0)
