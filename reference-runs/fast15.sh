@@ -11,6 +11,7 @@
 # nothing else on the machine (`reference-runs/ref15.sh paused reference-runs/fast15.sh`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source reference-runs/numerics.sh
 NAME=runs/fast15; C0=15.0; T_END=9.0; START=3.0
 for v in NAME C0 T_END START; do
     if [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; then printf -v "$v" %s "$1"; shift; fi
@@ -18,8 +19,7 @@ done
 t0=$(date +%s.%N)
 .venv/bin/flumesph run condition-1 --out "$NAME" --force --no-progress \
     --set 'initial.velocity="column"' --set 'numerics.integrator="verlet"' --set fluid.sound_speed="$C0" \
-    --set 'numerics.kernel="wendland-c2"' --set numerics.shifting=2.0 --set numerics.wall_offset=0.25 \
-    --set 'numerics.density_filter="none"' --set time.t_end="$T_END" --set statistics.start="$START" "$@"
+    "${NUMERICS[@]}" --set time.t_end="$T_END" --set statistics.start="$START" "$@"
 t1=$(date +%s.%N)
 .venv/bin/flumesph report "$NAME" > /dev/null
 t2=$(date +%s.%N)

@@ -32,11 +32,12 @@ freeze() {
     ls python/flumesph/_core*.so >/dev/null 2>&1 || { echo "no built extension in python/flumesph: run make build first"; exit 2; }
     rm -rf "$PKG"; mkdir -p "$PKG"; cp -r python/flumesph "$PKG/"
 }
-SETS=(--set 'numerics.kernel="wendland-c2"' --set numerics.shifting=2.0
-      --set numerics.wall_offset=0.25 --set 'numerics.density_filter="none"'
-      --set time.t_end=120.0 --set statistics.start=90.0 --set output.snapshot_interval=5.0)
+source reference-runs/numerics.sh
+SETS=("${NUMERICS[@]}" --set time.t_end=120.0 --set statistics.start=90.0 --set output.snapshot_interval=5.0)
 
-running() { pgrep -f "flumesph run (condition-1 --out )?$RUN" >/dev/null; }
+# the reference's process, as started (`run condition-1 --out runs/ref15`) or resumed (`run runs/ref15`)
+MATCH="flumesph run (condition-1 --out )?$RUN"
+running() { pgrep -f "$MATCH" >/dev/null; }
 
 newest() { ls "$1"/checkpoint_*.npz 2>/dev/null | sort | tail -n 1 || true; }
 
@@ -73,7 +74,7 @@ resume)
     echo "resumed, log runs/ref15.log" ;;
 stop)
     if running; then
-        pkill -TERM -f "flumesph run (condition-1 --out )?$RUN"
+        pkill -TERM -f "$MATCH"
         while running; do sleep 2; done
     fi
     keep ;;
@@ -90,7 +91,7 @@ print(f'{sys.argv[1]}: t = {r[0]:.2f} s of 120, step {m[\"steps\"]}, U = {r[3]:.
     running && echo running || echo "not running" ;;
 paused)
     shift
-    pids=$(pgrep -f "flumesph run (condition-1 --out )?$RUN" || true)
+    pids=$(pgrep -f "$MATCH" || true)
     [ -n "$pids" ] && kill -STOP $pids
     trap '[ -n "$pids" ] && kill -CONT $pids' EXIT
     "$@" ;;
