@@ -1,0 +1,57 @@
+"""A run's mean velocity profile from its snapshots, against another run's profiles.csv.
+
+For a run whose statistics window has not begun (or a stretch of a run outside it), this
+averages the fluid particles' u over the snapshots asked for, in layers Δx thick centred on
+the initial rows ((k + 1/2) Δx above the bed line), and prints u(y) beside the other run's
+time-averaged profile (interpolated to the same heights), with the RMS and the mean of the
+difference in % of the other run's depth-averaged velocity. A handful of instantaneous
+snapshots carries the turbulent fluctuations (a few % of U per layer and snapshot), and
+particle layers are not the Shepard probe of profiles.csv, so this is an early look, not the
+target-2 comparison (that is examples/compare_runs.py on two finished windows).
+
+Usage: python examples/snapshot_profile.py RUN_DIR OTHER_RUN_DIR K [K ...]  (snapshot numbers)
+"""
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from flumesph import Case
+from flumesph.output import read_vtp
+from flumesph.validation import read_profiles
+
+parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+parser.add_argument("run", type=Path, help="run directory whose snapshots are averaged")
+parser.add_argument("other", type=Path, help="run directory with profiles.csv and summary.json")
+parser.add_argument("snapshots", nargs="+", type=int, help="snapshot numbers (particles_K.vtp)")
+args = parser.parse_args()
+
+dx = Case.from_toml(args.run / "case.toml")["numerics.dx"]
+sums: dict[int, float] = {}
+counts: dict[int, int] = {}
+times = []
+for k in args.snapshots:
+    s = read_vtp(args.run / "snapshots" / f"particles_{k:06d}.vtp")
+    times.append(s["time"])
+    fluid = ~s["is_wall"].astype(bool)
+    layer = np.floor(s["points"][fluid, 1] / dx).astype(int)
+    for j, u in zip(layer, s["velocity"][fluid, 0]):
+        sums[j] = sums.get(j, 0.0) + u
+        counts[j] = counts.get(j, 0) + 1
+layers = np.array(sorted(j for j in sums if j >= 0))
+y = (layers + 0.5) * dx
+u = np.array([sums[j] / counts[j] for j in layers])
+
+prof = read_profiles(args.other)
+U = json.loads((args.other / "summary.json").read_text())["depth_averaged_velocity_ms"]
+ok = np.isfinite(prof["u_ms"])
+top = prof["y_m"][ok].max()
+inside = y <= top
+u_other = np.interp(y[inside], prof["y_m"][ok], prof["u_ms"][ok])
+print(f"{args.run}: snapshots at t = {', '.join(f'{t:.1f}' for t in times)} s; {args.other}: U = {U:.4f} m/s")
+print("   y (mm)   u run (m/s)   u other (m/s)")
+for yi, ui, uo in zip(y[inside], u[inside], u_other):
+    print(f"{1e3 * yi:9.2f} {ui:13.4f} {uo:15.4f}")
+d = u[inside] - u_other
+print(f"difference over {inside.sum()} layers below {1e3 * top:.1f} mm: RMS {100 * np.sqrt(np.mean(d**2)) / U:.2f} % of U, mean {100 * d.mean() / U:+.2f} % of U")
