@@ -28,20 +28,17 @@ parser.add_argument("snapshots", nargs="+", type=int, help="snapshot numbers (pa
 args = parser.parse_args()
 
 dx = Case.from_toml(args.run / "case.toml")["numerics.dx"]
-sums: dict[int, float] = {}
-counts: dict[int, int] = {}
-times = []
-for k in args.snapshots:
-    s = read_vtp(args.run / "snapshots" / f"particles_{k:06d}.vtp")
-    times.append(s["time"])
-    fluid = ~s["is_wall"].astype(bool)
-    layer = np.floor(s["points"][fluid, 1] / dx).astype(int)
-    for j, u in zip(layer, s["velocity"][fluid, 0]):
-        sums[j] = sums.get(j, 0.0) + u
-        counts[j] = counts.get(j, 0) + 1
-layers = np.array(sorted(j for j in sums if j >= 0))
+snaps = [read_vtp(args.run / "snapshots" / f"particles_{k:06d}.vtp") for k in args.snapshots]
+times = [s["time"] for s in snaps]
+fluid = [~s["is_wall"].astype(bool) for s in snaps]
+layer = np.floor(np.concatenate([s["points"][f, 1] for s, f in zip(snaps, fluid)]) / dx).astype(int)
+u_all = np.concatenate([s["velocity"][f, 0] for s, f in zip(snaps, fluid)])
+above = layer >= 0  # fluid pushed below the bed line, if any, is left out
+counts = np.bincount(layer[above])
+sums = np.bincount(layer[above], weights=u_all[above])
+layers = np.flatnonzero(counts)
 y = (layers + 0.5) * dx
-u = np.array([sums[j] / counts[j] for j in layers])
+u = sums[layers] / counts[layers]
 
 prof = read_profiles(args.other)
 U = json.loads((args.other / "summary.json").read_text())["depth_averaged_velocity_ms"]
