@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Target 2's whole job at the paper's Δx = 1.5 mm, timed, and then its agreement with the
-# reference run ref15 (reference-runs/README.md) once that has finished.
+# reference run ref15 (reference-runs/README.md).
 #
 #   reference-runs/fast15.sh [NAME [C0 [T_END [START]]]] [--set KEY=VALUE ...]
 #
@@ -24,8 +24,13 @@ t1=$(date +%s.%N)
 .venv/bin/flumesph report "$NAME" > /dev/null
 t2=$(date +%s.%N)
 python3 -c "import sys; a, b, c = map(float, sys.argv[1:]); print(f'whole job {c - a:.0f} s (run {b - a:.0f} s, report {c - b:.0f} s)')" "$t0" "$t1" "$t2"
-if grep -q '"status": "completed"' runs/ref15/summary.json 2>/dev/null; then
-    .venv/bin/python examples/compare_runs.py runs/ref15 "$NAME"
+# the reference: runs/ref15 where it has finished on this machine, else the committed one
+REF=
+for d in runs/ref15 reference-runs/ref15; do
+    if grep -q '"status": "completed"' "$d/summary.json" 2>/dev/null; then REF=$d; break; fi
+done
+if [ -n "$REF" ]; then
+    .venv/bin/python examples/compare_runs.py "$REF" "$NAME"
 else
-    echo "runs/ref15 has not finished: no comparison yet"
+    echo "no finished reference (runs/ref15 or reference-runs/ref15): no comparison"
 fi

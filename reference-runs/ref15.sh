@@ -47,6 +47,10 @@ keep() {
     rm -f "$KEEP"/checkpoint_*.npz
     cp "$(newest "$RUN/checkpoint")" "$KEEP/"
     cp "$RUN/timeseries.csv" "$KEEP/timeseries.csv" 2>/dev/null || true
+    # a finished run's small outputs, so that compare_runs.py can use this folder as the reference
+    if grep -q '"status": "completed"' "$RUN/summary.json" 2>/dev/null; then
+        cp "$RUN/summary.json" "$RUN/profiles.csv" "$RUN/stats.nc" "$KEEP/"
+    fi
     mkdir -p "$KEEP/snapshots"
     cp "$RUN"/snapshots/*.vtp "$RUN"/snapshots/*.pvd "$KEEP/snapshots/" 2>/dev/null || true
     echo "kept $(newest "$KEEP"); commit $KEEP"
