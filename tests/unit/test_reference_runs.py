@@ -1,8 +1,8 @@
 """The reference runs kept across sessions (reference-runs/README.md): the 1.5 mm
-paper-protocol run of issue 5's target 2 takes ≈ 13 h, so it lives on in a committed
-checkpoint. These checks keep it usable: its case is the paper's protocol, the fast job it
-is compared with differs from it in the levers of target 2 and nothing else, and this build
-still resumes its checkpoint (a solver option added without a neutral default would make
+paper-protocol run of issue 5's target 2 took 10.5 h over five sessions, so it lived on in a
+committed checkpoint (finished, its outputs are committed beside it). These checks keep it
+usable: its case is the paper's protocol, the fast job it is compared with differs from it
+in the levers of target 2 and nothing else, and this build still resumes its checkpoint (a solver option added without a neutral default would make
 the build refuse it, and the run would have to start again)."""
 import shutil
 from pathlib import Path
@@ -60,4 +60,17 @@ def test_committed_reference_checkpoint_resumes_on_this_build(tmp_path):
     shutil.copy(newest, run / "checkpoint" / newest.name)
     sim = Simulation.load(run)
     assert sim.steps == int(newest.stem.split("_")[1])
-    assert 0.0 < sim.time < 120.0
+    # a finished run's last checkpoint sits at t_end, within one step (Δt ≈ 5.6 µs here)
+    assert 0.0 < sim.time <= sim.case["time.t_end"] + 1e-5
+
+
+@pytest.mark.skipif(not (REF / "summary.json").exists(), reason="the reference has not finished")
+def test_finished_reference_outputs_belong_to_its_last_checkpoint():
+    import json
+
+    summary = json.loads((REF / "summary.json").read_text())
+    newest = sorted(REF.glob("checkpoint_*.npz"))[-1]
+    assert summary["status"] == "completed"
+    assert summary["steps"] == int(newest.stem.split("_")[1])
+    assert summary["statistics_start_s"] == 90.0 and abs(summary["t_end_s"] - 120.0) < 1e-6
+    assert (REF / "profiles.csv").exists()
