@@ -2,8 +2,8 @@
 paper-protocol run of issue 5's target 2 took 10.5 h over five sessions, so it lived on in a
 committed checkpoint (finished, its outputs are committed beside it). These checks keep it
 usable: its case is the paper's protocol, the fast job it is compared with differs from it
-in the levers of target 2 and nothing else, and this build still resumes its checkpoint (a solver option added without a neutral default would make
-the build refuse it, and the run would have to start again)."""
+in the levers of target 2 and nothing else, and this build still resumes its checkpoint (a
+solver option added without a neutral default would make the build refuse it)."""
 import shutil
 from pathlib import Path
 
