@@ -27,7 +27,7 @@ python3 -c "import sys; a, b, c = map(float, sys.argv[1:]); print(f'whole job {c
 # the reference: runs/ref15 where it has finished on this machine, else the committed one
 REF=
 for d in runs/ref15 reference-runs/ref15; do
-    if grep -q '"status": "completed"' "$d/summary.json" 2>/dev/null; then REF=$d; break; fi
+    if finished "$d"; then REF=$d; break; fi
 done
 if [ -n "$REF" ]; then
     .venv/bin/python examples/compare_runs.py "$REF" "$NAME"

@@ -48,7 +48,7 @@ keep() {
     cp "$(newest "$RUN/checkpoint")" "$KEEP/"
     cp "$RUN/timeseries.csv" "$KEEP/timeseries.csv" 2>/dev/null || true
     # a finished run's small outputs, so that compare_runs.py can use this folder as the reference
-    if grep -q '"status": "completed"' "$RUN/summary.json" 2>/dev/null; then
+    if finished "$RUN"; then
         cp "$RUN/summary.json" "$RUN/profiles.csv" "$RUN/stats.nc" "$KEEP/"
     fi
     mkdir -p "$KEEP/snapshots"

@@ -4,6 +4,7 @@ committed checkpoint (finished, its outputs are committed beside it). These chec
 usable: its case is the paper's protocol, the fast job it is compared with differs from it
 in the levers of target 2 and nothing else, and this build still resumes its checkpoint (a
 solver option added without a neutral default would make the build refuse it)."""
+import json
 import shutil
 from pathlib import Path
 
@@ -17,6 +18,12 @@ FAST = ROOT / "fast15"
 
 # Target 2's levers: what the fast job may change against the reference.
 LEVERS = {"initial.velocity", "numerics.integrator", "fluid.sound_speed", "time.t_end", "statistics.start", "output.snapshot_interval"}
+
+
+def newest_checkpoint() -> tuple[Path, int]:
+    """The reference's newest committed checkpoint and its step (the number in its name)."""
+    newest = sorted(REF.glob("checkpoint_*.npz"))[-1]
+    return newest, int(newest.stem.split("_")[1])
 
 
 def case_values(path: Path) -> dict:
@@ -53,24 +60,21 @@ def test_fast_job_differs_from_the_reference_only_in_the_levers():
 
 @pytest.mark.skipif(not list(REF.glob("checkpoint_*.npz")), reason="no reference checkpoint committed")
 def test_committed_reference_checkpoint_resumes_on_this_build(tmp_path):
-    newest = sorted(REF.glob("checkpoint_*.npz"))[-1]
+    newest, step = newest_checkpoint()
     run = tmp_path / "ref15"
     (run / "checkpoint").mkdir(parents=True)
     shutil.copy(REF / "case.toml", run / "case.toml")
     shutil.copy(newest, run / "checkpoint" / newest.name)
     sim = Simulation.load(run)
-    assert sim.steps == int(newest.stem.split("_")[1])
+    assert sim.steps == step
     # a finished run's last checkpoint sits at t_end, within one step (Δt ≈ 5.6 µs here)
     assert 0.0 < sim.time <= sim.case["time.t_end"] + 1e-5
 
 
 @pytest.mark.skipif(not (REF / "summary.json").exists(), reason="the reference has not finished")
 def test_finished_reference_outputs_belong_to_its_last_checkpoint():
-    import json
-
     summary = json.loads((REF / "summary.json").read_text())
-    newest = sorted(REF.glob("checkpoint_*.npz"))[-1]
     assert summary["status"] == "completed"
-    assert summary["steps"] == int(newest.stem.split("_")[1])
+    assert summary["steps"] == newest_checkpoint()[1]
     assert summary["statistics_start_s"] == 90.0 and abs(summary["t_end_s"] - 120.0) < 1e-6
     assert (REF / "profiles.csv").exists()
