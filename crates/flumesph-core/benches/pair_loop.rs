@@ -3,28 +3,20 @@
 //! the neighbour search, one force evaluation in each precision, and one full step.
 //! `cargo bench -p flumesph-core --bench pair_loop`; results in docs/performance.md.
 use criterion::{criterion_group, criterion_main, Criterion};
-use flumesph_core::config::{FilterKind, Precision, TurbulenceKind};
+use flumesph_core::config::Precision;
 use flumesph_core::forces::{self, PairParams};
-use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::neighbours::{NeighbourList, Periodic};
-use flumesph_core::{Solver, SolverConfig};
+use flumesph_core::Solver;
+
+#[path = "../examples/common/channel.rs"]
+mod common;
 
 fn channel(precision: Precision) -> Solver {
-    let mut c = SolverConfig::with_dx(0.0015);
+    let mut c = common::config();
     c.threads = 1;
     c.adaptive_threads = false;
-    c.turbulence = TurbulenceKind::Smagorinsky;
-    c.density_filter = FilterKind::Mls;
-    c.filter_interval = 30;
     c.precision = precision;
-    let theta = 0.004f64.atan();
-    c.gravity = [9.81 * theta.sin(), -9.81 * theta.cos()];
-    let spec = GeometrySpec::Flume { length: 0.2, depth: 0.046 };
-    let mut s = Solver::from_geometry(c, &spec, 2, &InitialVelocity::Uniform { u: 0.28 }).unwrap();
-    for _ in 0..50 {
-        s.step().unwrap();
-    }
-    s
+    common::solver(c, 2, 50)
 }
 
 fn stages(cr: &mut Criterion) {

@@ -13,30 +13,22 @@
 //! of the stripped physics, not a bound: a hand-vectorised stripped loop would be faster.
 //!
 //! `cargo run --release -p flumesph-core --example pair_floor -- THREADS EVALS`
-use flumesph_core::config::{BoundaryKind, FilterKind, TurbulenceKind};
-use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
+use flumesph_core::config::BoundaryKind;
 use flumesph_core::kernel::Kernel;
 use flumesph_core::neighbours::{NeighbourList, Periodic, CHUNK};
-use flumesph_core::{Solver, SolverConfig};
 use rayon::prelude::*;
+
+#[path = "common/channel.rs"]
+mod channel;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let threads: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2);
     let evals: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
-    let mut c = SolverConfig::with_dx(0.0015);
+    let mut c = channel::config();
     c.threads = threads;
     c.boundary = BoundaryKind::Modified;
-    c.turbulence = TurbulenceKind::Smagorinsky;
-    c.density_filter = FilterKind::Mls;
-    c.filter_interval = 30;
-    let theta = 0.004f64.atan();
-    c.gravity = [9.81 * theta.sin(), -9.81 * theta.cos()];
-    let spec = GeometrySpec::Flume { length: 0.2, depth: 0.046 };
-    let mut s = Solver::from_geometry(c.clone(), &spec, 6, &InitialVelocity::Uniform { u: 0.28 }).unwrap();
-    for _ in 0..20 {
-        s.step().unwrap();
-    }
+    let s = channel::solver(c.clone(), 6, 20);
     let mut p = s.particles.clone();
     let periodic = Periodic { length: Some(0.2) };
     let mut list = NeighbourList::default();

@@ -1,14 +1,13 @@
 //! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS [f64|mixed] [dbc|mdbc]`
 //! (dbc: the paper's 2 wall layers; mdbc: the modified DBC on 6, as the condition presets).
-use flumesph_core::config::{FilterKind, TurbulenceKind};
-use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
-use flumesph_core::{Solver, SolverConfig};
+#[path = "common/channel.rs"]
+mod channel;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let threads: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2);
     let steps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(500);
-    let mut c = SolverConfig::with_dx(0.0015);
+    let mut c = channel::config();
     c.threads = threads;
     if args.get(3).map(String::as_str) == Some("mixed") {
         c.precision = flumesph_core::config::Precision::Mixed;
@@ -17,16 +16,7 @@ fn main() {
     if mdbc {
         c.boundary = flumesph_core::config::BoundaryKind::Modified;
     }
-    c.turbulence = TurbulenceKind::Smagorinsky;
-    c.density_filter = FilterKind::Mls;
-    c.filter_interval = 30;
-    let theta = 0.004f64.atan();
-    c.gravity = [9.81 * theta.sin(), -9.81 * theta.cos()];
-    let spec = GeometrySpec::Flume { length: 0.2, depth: 0.046 };
-    let mut s = Solver::from_geometry(c, &spec, if mdbc { 6 } else { 2 }, &InitialVelocity::Uniform { u: 0.28 }).unwrap();
-    for _ in 0..20 {
-        s.step().unwrap();
-    }
+    let mut s = channel::solver(c, if mdbc { 6 } else { 2 }, 20);
     let t0 = s.times;
     let start = std::time::Instant::now();
     for _ in 0..steps {
