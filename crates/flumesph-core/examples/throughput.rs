@@ -1,5 +1,6 @@
-//! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS [f64|mixed] [dbc|mdbc]`
-//! (dbc: the paper's 2 wall layers; mdbc: the modified DBC on 6, as the condition presets).
+//! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS [f64|mixed] [dbc|mdbc] [adaptive|fixed]`
+//! (dbc: the paper's 2 wall layers; mdbc: the modified DBC on 6, as the condition presets;
+//! fixed: no single-thread trials (threads.rs), so that short A/B runs time one pool only).
 #[path = "common/channel.rs"]
 mod channel;
 
@@ -16,6 +17,7 @@ fn main() {
     if mdbc {
         c.boundary = flumesph_core::config::BoundaryKind::Modified;
     }
+    c.adaptive_threads = args.get(5).map(String::as_str) != Some("fixed");
     let mut s = channel::solver(c, if mdbc { 6 } else { 2 }, 20);
     let t0 = s.times;
     let start = std::time::Instant::now();

@@ -542,16 +542,18 @@ impl Solver {
             let t0 = Instant::now();
             let mut done = 0;
             let result = pool.install(|| {
-                while done < n && more(self) {
-                    self.step_inner()?;
-                    done += 1;
-                    if let Some(b) = wall_budget {
-                        if start.elapsed() >= b {
-                            break;
+                crate::threads::with_workers_awake(|| {
+                    while done < n && more(self) {
+                        self.step_inner()?;
+                        done += 1;
+                        if let Some(b) = wall_budget {
+                            if start.elapsed() >= b {
+                                break;
+                            }
                         }
                     }
-                }
-                Ok(())
+                    Ok(())
+                })
             });
             self.pool.record(index, done, t0.elapsed());
             result?;

@@ -57,6 +57,66 @@ pub struct Threads {
     steps_run: [u64; 2],
 }
 
+/// A look for work that found none (with a `sched_yield`) and took longer than this means
+/// another thread had this core meanwhile: the keep-awake job then ends.
+pub const DESCHEDULED: Duration = Duration::from_micros(200);
+
+/// Runs `work` on the current pool of two threads with the other worker kept awake until
+/// it returns.
+///
+/// A step's passes are short (≈ 30-500 µs on the paper's channel) and separated by serial
+/// work, and an idle rayon worker soon goes to sleep; waking it again (a futex, and in a VM
+/// an interrupt to a halted virtual CPU) is paid at every pass. Here the other worker runs a
+/// job that keeps taking pending work (`rayon::yield_now`) until `work` is done, so it is
+/// already looking when the next pass starts (docs/performance.md, "The other worker kept
+/// awake": the ghost-node fits and the packing, passes of 30-100 µs, gained most).
+///
+/// Why this cannot deadlock: the job is spawned before `work` pushes anything, so a thief
+/// (which takes the oldest job first) takes it first, at the bottom of its stack, where
+/// nothing waits on it; if the thread running `work` pops the job itself (in a join's wait),
+/// the job returns at once instead of spinning until its own caller has finished. With more
+/// than two threads a worker could also take a second such job in the middle of a stolen
+/// piece of work that others wait on, so other pools run `work` as it is. Which worker runs
+/// what never changes the results: each pass's output is fixed per particle.
+///
+/// On a shared core a worker that never sleeps loses what the scheduler gives a thread
+/// that wakes from sleep (it runs first), so each time it is preempted holding a stolen
+/// piece of a pass the pass waits a whole time slice: with a busy loop on one core, a fixed
+/// two-thread pool ran 5× slower than one thread with this job and 16 % slower without it.
+/// So each idle look yields the core (`sched_yield`, ≈ 1 µs when nothing else wants it),
+/// and the job ends as soon as one look took longer than `DESCHEDULED`; the rest of `work`
+/// runs as without it.
+pub fn with_workers_awake<R: Send>(work: impl FnOnce() -> R + Send) -> R {
+    let owner = rayon::current_thread_index();
+    if rayon::current_num_threads() != 2 || owner.is_none() {
+        return work();
+    }
+    let done = std::sync::atomic::AtomicBool::new(false);
+    let done = &done;
+    rayon::scope(|s| {
+        s.spawn(move |_| {
+            if rayon::current_thread_index() == owner {
+                return;
+            }
+            while !done.load(std::sync::atomic::Ordering::Acquire) {
+                let look = std::time::Instant::now();
+                if rayon::yield_now() == Some(rayon::Yield::Executed) {
+                    continue;
+                }
+                // Nothing to take: offer the core to anything else that wants it. On a
+                // shared core the look then lasts a time slice, and the job ends.
+                std::thread::yield_now();
+                if look.elapsed() > DESCHEDULED {
+                    return;
+                }
+            }
+        });
+        let r = work();
+        done.store(true, std::sync::atomic::Ordering::Release);
+        r
+    })
+}
+
 fn build(n: usize) -> Result<Arc<ThreadPool>, CoreError> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
@@ -276,5 +336,80 @@ mod tests {
         assert_eq!(t.active_threads(), 1);
         // restarted from EXPLORE_EVERY at the switch (one more lost trial may have doubled it)
         assert!(t.explore_every <= 2 * EXPLORE_EVERY, "{}", t.explore_every);
+    }
+
+    /// Runs `f` on its own thread and fails if it has not finished within a minute (a
+    /// deadlock in `with_workers_awake` would hang the test otherwise).
+    fn within_a_minute<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || tx.send(f()).unwrap());
+        rx.recv_timeout(Duration::from_secs(60)).expect("with_workers_awake did not return")
+    }
+
+    #[test]
+    fn passes_run_with_the_other_worker_awake() {
+        use rayon::prelude::*;
+        let (sums, helpers) = within_a_minute(|| {
+            let pool = build(2).unwrap();
+            pool.install(|| {
+                let owner = rayon::current_thread_index();
+                let helped = std::sync::atomic::AtomicUsize::new(0);
+                let sums: Vec<u64> = with_workers_awake(|| {
+                    (0..2000u64)
+                        .map(|k| {
+                            (0..4096u32)
+                                .into_par_iter()
+                                .with_max_len(64)
+                                .map(|i| {
+                                    if rayon::current_thread_index() != owner {
+                                        helped.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                                    }
+                                    i as u64 * k
+                                })
+                                .sum()
+                        })
+                        .collect()
+                });
+                (sums, helped.into_inner())
+            })
+        });
+        for (k, s) in sums.iter().enumerate() {
+            assert_eq!(*s, k as u64 * 4095 * 4096 / 2);
+        }
+        // Not guaranteed on a loaded machine, but 2000 passes with none taken by the other
+        // worker would mean it never ran: print rather than fail.
+        println!("items run by the other worker: {helpers} of {}", 2000 * 4096);
+    }
+
+    #[test]
+    fn the_keep_awake_job_returns_at_once_on_the_thread_it_serves() {
+        // Hold the other worker in a job of its own, so that the keep-awake job stays in this
+        // thread's queue, then pop it here as a join's wait would: it must return instead of
+        // waiting for `work` (this thread) to finish.
+        let popped = within_a_minute(|| {
+            let pool = build(2).unwrap();
+            pool.install(|| {
+                let (started_tx, started_rx) = std::sync::mpsc::channel();
+                let (release_tx, release_rx) = std::sync::mpsc::channel::<()>();
+                rayon::spawn(move || {
+                    started_tx.send(()).unwrap();
+                    release_rx.recv().unwrap();
+                });
+                started_rx.recv().unwrap();
+                let popped = with_workers_awake(rayon::yield_local);
+                release_tx.send(()).unwrap();
+                popped
+            })
+        });
+        assert_eq!(popped, Some(rayon::Yield::Executed));
+    }
+
+    #[test]
+    fn other_pool_sizes_run_the_work_as_it_is() {
+        for n in [1, 3] {
+            let pool = build(n).unwrap();
+            assert_eq!(pool.install(|| with_workers_awake(|| 7)), 7);
+        }
+        assert_eq!(with_workers_awake(|| 8), 8); // outside any pool
     }
 }
