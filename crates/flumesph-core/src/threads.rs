@@ -87,6 +87,12 @@ pub const DESCHEDULED: Duration = Duration::from_micros(200);
 /// and the job ends as soon as one look took longer than `DESCHEDULED`; the rest of `work`
 /// runs as without it.
 pub fn with_workers_awake<R: Send>(work: impl FnOnce() -> R + Send) -> R {
+    awake_unless_slower_than(DESCHEDULED, work)
+}
+
+/// `with_workers_awake` with the idle look's limit as a parameter (tests set it out of
+/// reach, so that the job ends only when `work` is done).
+fn awake_unless_slower_than<R: Send>(limit: Duration, work: impl FnOnce() -> R + Send) -> R {
     let owner = rayon::current_thread_index();
     if rayon::current_num_threads() != 2 || owner.is_none() {
         return work();
@@ -106,14 +112,21 @@ pub fn with_workers_awake<R: Send>(work: impl FnOnce() -> R + Send) -> R {
                 // Nothing to take: offer the core to anything else that wants it. On a
                 // shared core the look then lasts a time slice, and the job ends.
                 std::thread::yield_now();
-                if look.elapsed() > DESCHEDULED {
+                if look.elapsed() > limit {
                     return;
                 }
             }
         });
-        let r = work();
-        done.store(true, std::sync::atomic::Ordering::Release);
-        r
+        // Set on the way out even if `work` panics: the scope waits for the job before it
+        // passes the panic on.
+        struct Done<'a>(&'a std::sync::atomic::AtomicBool);
+        impl Drop for Done<'_> {
+            fn drop(&mut self) {
+                self.0.store(true, std::sync::atomic::Ordering::Release);
+            }
+        }
+        let _done = Done(done);
+        work()
     })
 }
 
@@ -396,12 +409,33 @@ mod tests {
                     release_rx.recv().unwrap();
                 });
                 started_rx.recv().unwrap();
-                let popped = with_workers_awake(rayon::yield_local);
+                let popped = awake_unless_slower_than(Duration::MAX, rayon::yield_local);
                 release_tx.send(()).unwrap();
                 popped
             })
         });
         assert_eq!(popped, Some(rayon::Yield::Executed));
+    }
+
+    #[test]
+    fn a_panic_in_the_work_is_passed_on_not_hung() {
+        let caught = within_a_minute(|| {
+            let pool = build(2).unwrap();
+            pool.install(|| {
+                std::panic::catch_unwind(|| {
+                    awake_unless_slower_than(Duration::MAX, || {
+                        // Let the other worker take the keep-awake job first.
+                        let (tx, rx) = std::sync::mpsc::channel();
+                        rayon::spawn(move || tx.send(()).unwrap());
+                        rx.recv().unwrap();
+                        std::thread::sleep(Duration::from_millis(20));
+                        panic!("in the work")
+                    })
+                })
+                .is_err()
+            })
+        });
+        assert!(caught);
     }
 
     #[test]
