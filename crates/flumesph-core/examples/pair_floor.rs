@@ -28,9 +28,11 @@ fn main() {
     let mut c = channel::config();
     c.threads = threads;
     c.boundary = BoundaryKind::Modified;
-    let s = channel::solver(c.clone(), 6, 20);
+    let s = channel::solver(c, 6, 20);
+    // The solver's own configuration: the flume's period is the length rounded to whole Δx.
+    let c = &s.config;
     let mut p = s.particles.clone();
-    let periodic = Periodic { length: Some(0.2) };
+    let periodic = Periodic { length: c.periodic_length };
     let mut list = NeighbourList::default();
     list.skip_wall_lists = true;
     list.rebuild(&mut p, c.support(), c.neighbour_skin, periodic);
@@ -46,6 +48,7 @@ fn main() {
 
     let (x, y, u, v, rho, pr, m) = (&p.x, &p.y, &p.u, &p.v, &p.rho, &p.p, &p.mass);
     for name in ["density", "euler", "density", "euler"] {
+        let density = name == "density";
         let start = std::time::Instant::now();
         pool.install(|| {
             for _ in 0..evals {
@@ -64,7 +67,7 @@ fn main() {
                                 continue;
                             }
                             let r = r2.sqrt();
-                            if name == "density" {
+                            if density {
                                 acc[0] += m[b] * kernel.w(r);
                             } else {
                                 let f = kernel.f(r);

@@ -59,7 +59,7 @@ pub struct Threads {
 
 /// A look for work that found none (with a `sched_yield`) and took longer than this means
 /// another thread had this core meanwhile: the keep-awake job then ends.
-pub const DESCHEDULED: Duration = Duration::from_micros(200);
+pub(crate) const DESCHEDULED: Duration = Duration::from_micros(200);
 
 /// Runs `work` on the current pool of two threads with the other worker kept awake until
 /// it returns.
@@ -82,11 +82,11 @@ pub const DESCHEDULED: Duration = Duration::from_micros(200);
 /// On a shared core a worker that never sleeps loses what the scheduler gives a thread
 /// that wakes from sleep (it runs first), so each time it is preempted holding a stolen
 /// piece of a pass the pass waits a whole time slice: with a busy loop on one core, a fixed
-/// two-thread pool ran 5× slower than one thread with this job and 16 % slower without it.
-/// So each idle look yields the core (`sched_yield`, ≈ 1 µs when nothing else wants it),
+/// two-thread pool ran 5× slower than one thread with a first version of this job that spun
+/// between looks, and 1.3-1.6× slower without any. So each idle look yields the core (`sched_yield`, ≈ 1 µs when nothing else wants it),
 /// and the job ends as soon as one look took longer than `DESCHEDULED`; the rest of `work`
 /// runs as without it.
-pub fn with_workers_awake<R: Send>(work: impl FnOnce() -> R + Send) -> R {
+pub(crate) fn with_workers_awake<R: Send>(work: impl FnOnce() -> R + Send) -> R {
     awake_unless_slower_than(DESCHEDULED, work)
 }
 
