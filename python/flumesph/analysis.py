@@ -49,6 +49,60 @@ def depth_average(y: np.ndarray, u: np.ndarray, y0: float, surface: float) -> fl
     return float(np.trapezoid(u[ok], y[ok]) / (y[ok][-1] - y[ok][0]))
 
 
+# uncertainty of a time mean ----------------------------------------------------------------
+def integrated_autocorrelation_time(x: np.ndarray, window_factor: float = 5.0) -> float:
+    """τ_int = 1 + 2 Σ_{k=1}^{M} ρ(k), in samples, with Sokal's automatic window: the
+    smallest M with M ≥ window_factor · τ_int(M) (Sokal 1997, "Monte Carlo methods in
+    statistical mechanics", NATO ASI Series B 361, 131-192). 1 for white noise; an AR(1)
+    series with coefficient φ has (1 + φ)/(1 − φ)."""
+    x = np.asarray(x, dtype=float)
+    n = len(x)
+    d = x - x.mean()
+    var = float(np.dot(d, d)) / n
+    if n < 4 or var == 0.0:
+        return 1.0
+    f = np.fft.rfft(d, 2 * n)
+    acf = np.fft.irfft(f * np.conj(f))[:n] / (n * var)  # ρ(k), biased estimator
+    tau = 1.0
+    for m in range(1, n):
+        tau += 2.0 * acf[m]
+        if m >= window_factor * tau:
+            break
+    return max(1.0, float(tau))
+
+
+def mean_confidence_interval(x: np.ndarray, confidence: float = 0.95) -> dict:
+    """Mean of a correlated series and the half-width of its confidence interval:
+    t_{n_eff − 1} · σ (τ_int/n)^½, with n_eff = n/τ_int the number of independent samples
+    (integrated_autocorrelation_time). NaN half-width below 4 samples or 2 effective ones."""
+    from scipy import stats
+
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    n = len(x)
+    if n == 0:
+        return {"mean": math.nan, "half_width": math.nan, "tau_int": math.nan, "n_eff": 0.0}
+    mean = float(x.mean())
+    if n < 4:
+        return {"mean": mean, "half_width": math.nan, "tau_int": math.nan, "n_eff": float(n)}
+    tau = integrated_autocorrelation_time(x)
+    n_eff = n / tau
+    if n_eff < 2:
+        return {"mean": mean, "half_width": math.nan, "tau_int": tau, "n_eff": n_eff}
+    se = float(x.std(ddof=1)) * math.sqrt(tau / n)
+    return {"mean": mean, "half_width": float(stats.t.ppf(0.5 + confidence / 2, n_eff - 1) * se), "tau_int": tau, "n_eff": n_eff}
+
+
+def relative_drift(t: np.ndarray, x: np.ndarray) -> float:
+    """Least-squares slope of x(t) relative to the mean of x, in %/s."""
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    ok = np.isfinite(x)
+    if ok.sum() < 2 or np.ptp(t[ok]) == 0 or x[ok].mean() == 0:
+        return math.nan
+    slope = np.polyfit(t[ok], x[ok], 1)[0]
+    return float(100.0 * slope / x[ok].mean())
+
+
 # shear stress and turbulence ------------------------------------------------------------------
 def bed_shear_stress(rho: float, g: float, slope: float, depth: float, roughness_height: float) -> float:
     """τ_b = ρ g S₀ (H − h_d), Pa (uniform flow, at the roughness tops)."""

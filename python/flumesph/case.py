@@ -16,7 +16,7 @@ from typing import Any, Mapping
 import tomli_w
 
 from .errors import CaseError
-from .schema import BY_KEY, FIELDS, SECTIONS, Field
+from .schema import BY_KEY, FIELDS, SECTIONS, VALIDATED, Field
 
 
 def _flatten(data: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -124,16 +124,37 @@ def _check_field(f: Field, value: Any) -> Any:
 class Case:
     """A validated case. Build with `Case.preset`, `Case.from_toml` or `Case.from_dict`."""
 
-    def __init__(self, data: Mapping[str, Any] | None = None):
-        flat = _flatten(data or {})
-        unknown = [k for k in flat if k not in BY_KEY]
+    def __init__(self, data: Mapping[str, Any] | None = None, *, preset: str | None = None):
+        """`data`: the fields given (nested by section or dotted); `preset`: the name of the
+        built-in case they sit on. Each field resolves to the first of: `data`; the preset's
+        values for the scheme; the preset's common values; the scheme's defaults for the
+        domain kind (schema.VALIDATED); the schema default."""
+        given = _flatten(data or {})
+        unknown = [k for k in given if k not in BY_KEY]
         if unknown:
             k = unknown[0]
             raise CaseError(f'unknown case key "{k}"{_suggest(k)}')
+        layers: list[dict[str, Any]] = []
+        base: dict[str, Any] = {}
+        variants: dict[str, dict[str, Any]] = {}
+        if preset is not None:
+            from .presets import PRESETS
+
+            base = _flatten(PRESETS[preset].data)
+            variants = {k: _flatten(v) for k, v in PRESETS[preset].schemes.items()}
+        pick = lambda key: given.get(key, base.get(key, BY_KEY[key].default))  # noqa: E731
+        scheme = _check_field(BY_KEY["numerics.scheme"], pick("numerics.scheme"))
+        kind = _check_field(BY_KEY["domain.kind"], pick("domain.kind"))
+        if scheme == "validated":
+            layers.append(VALIDATED[kind])
+        layers += [base, variants.get(scheme, {}), given]
         values = {f.key: copy.deepcopy(f.default) for f in FIELDS}
-        for k, v in flat.items():
-            values[k] = _check_field(BY_KEY[k], v)
+        for layer in layers:
+            for k, v in layer.items():
+                values[k] = _check_field(BY_KEY[k], v)
         self._values = values
+        self._preset = preset
+        self._given = given
         self.notes: list[str] = []
         self.warnings: list[str] = []
         self._column = None
@@ -169,7 +190,7 @@ class Case:
             close = difflib.get_close_matches(name, list(PRESETS), n=1)
             hint = f'; did you mean "{close[0]}"?' if close else ""
             raise CaseError(f'unknown preset "{name}"{hint} (see `flumesph presets`)')
-        return cls(PRESETS[name].data)
+        return cls(preset=name)
 
     @classmethod
     def load(cls, spec: str) -> "Case":
@@ -183,13 +204,16 @@ class Case:
         return cls.preset(spec)
 
     def with_overrides(self, overrides: Mapping[str, Any]) -> "Case":
-        """A new case with dotted keys replaced (the same keys as `--set`)."""
-        flat = _flatten(self.to_dict())
+        """A new case with dotted keys replaced (the same keys as `--set`). The fields that
+        were not given keep following the preset and the scheme, so
+        `Case.preset("condition-3").with_overrides({"numerics.scheme": "sphysics"})` is the
+        paper's condition 3."""
+        given = dict(self._given)
         for k, v in overrides.items():
             if k not in BY_KEY:
                 raise CaseError(f'unknown case key "{k}"{_suggest(k)}')
-            flat[k] = v
-        return Case(_nest(flat))
+            given[k] = v
+        return Case(given, preset=self._preset)
 
     # access -------------------------------------------------------------------------
     def __getitem__(self, key: str) -> Any:
@@ -219,6 +243,26 @@ class Case:
     @property
     def h(self) -> float:
         return self["numerics.h_over_dx"] * self["numerics.dx"]
+
+    @property
+    def row_spacing(self) -> float:
+        """Δy, m: the vertical spacing of the laid-out fluid rows. A flume's depth and a
+        channel's height are laid out exactly, as round(H/Δx) rows H/round(H/Δx) apart; a
+        tank's rows are Δx apart."""
+        dx, kind = self["numerics.dx"], self["domain.kind"]
+        if kind == "tank":
+            return dx
+        H = self["domain.depth"] if kind == "flume" else self["domain.height"]
+        return H / max(1, round(H / dx))
+
+    @property
+    def t_end(self) -> float:
+        """The resolved end time, s (see time.t_end)."""
+        v = self["time.t_end"]
+        if v != "auto":
+            return float(v)
+        T = self.relaxation_time() if self["initial.velocity"] == "column" else None
+        return 3 * T if T is not None else 120.0
 
     def gravity_vector(self) -> tuple[float, float]:
         """g (sin θ, −cos θ), tan θ = S₀ (exact tilt, not the small-slope g(S₀, −1))."""
@@ -280,13 +324,13 @@ class Case:
     def statistics_start(self) -> float:
         """The resolved start of the statistics window, s (see statistics.start)."""
         v = self["statistics.start"]
-        t_end = self["time.t_end"]
+        t_end = self.t_end
         if v != "auto":
             return float(v)
         if self["initial.velocity"] == "column":
             T = self.relaxation_time()
             if T is not None:
-                return min(3 * T, 0.5 * t_end)
+                return min(T, 0.5 * t_end)
         if t_end >= 40.0:
             return t_end - 20.0
         return 0.5 * t_end
@@ -325,11 +369,11 @@ class Case:
                 f"domain.length ({v['domain.length']:g} m) must be at least 3 neighbour cells, 3 × 2h(1 + skin) = {3 * support:.4g} m, for a periodic domain"
             )
         if kind == "flume":
-            rounded("domain.depth")
             if v["domain.depth"] < 2 * dx:
                 raise CaseError(f"domain.depth ({v['domain.depth']:g} m) must hold at least 2 particle layers (2Δx = {2 * dx:g} m)")
-        if kind in ("channel", "tank"):
+        if kind == "tank":
             rounded("domain.height")
+        if kind in ("channel", "tank"):
             if v["domain.height"] < 2 * dx:
                 raise CaseError(f"domain.height ({v['domain.height']:g} m) must hold at least 2 particle layers (2Δx = {2 * dx:g} m)")
         if kind == "tank":
@@ -374,9 +418,9 @@ class Case:
                     f"must lie inside the flume [0, domain.length = {v['domain.length']:g} m], start ≤ end"
                 )
         start = v["statistics.start"]
-        if start != "auto" and start >= v["time.t_end"]:
+        if start != "auto" and start >= self.t_end:
             raise CaseError(
-                f"statistics.start ({start:g} s) must be before time.t_end ({v['time.t_end']:g} s): the statistics window would be empty"
+                f"statistics.start ({start:g} s) must be before time.t_end ({self.t_end:g} s): the statistics window would be empty"
             )
         c0, speed = v["fluid.sound_speed"], self.expected_speed()
         if speed > 0 and c0 < 10 * speed:

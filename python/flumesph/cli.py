@@ -130,7 +130,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             raise CaseError("--resume and --force do not go together: --force starts the run directory afresh")
         sim, out = _resume(args)
         case = sim.case
-        print(f"{case.name}: resuming at t = {sim.time:.6g} s (step {sim.steps}) in {out}, to t = {case['time.t_end']:g} s", file=sys.stderr)
+        print(f"{case.name}: resuming at t = {sim.time:.6g} s (step {sim.steps}) in {out}, to t = {case.t_end:g} s", file=sys.stderr)
     else:
         case = Case.load(args.case)
         if args.sets:
@@ -141,7 +141,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             print(f"warning: {warning}", file=sys.stderr)
         out = Path(args.out) if args.out else Path("runs") / case.name
         sim = Simulation(case, out=out, force=args.force)
-        print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {case['time.t_end']:g} s -> {out}", file=sys.stderr)
+        print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {case.t_end:g} s -> {out}", file=sys.stderr)
 
     def on_term(signum, frame):  # SIGTERM stops like Ctrl-C
         raise KeyboardInterrupt

@@ -54,8 +54,8 @@ class ColumnParameters:
         drag = bool(case["bed.drag"])
         dx = case["numerics.dx"]
         return cls(
-            # the depth the SPH geometry lays out: a whole number of particle spacings
-            depth=max(1, round(case["domain.depth"] / dx)) * dx,
+            # the depth the SPH geometry lays out (exactly domain.depth)
+            depth=case["domain.depth"],
             gx=gx,
             nu=case["fluid.viscosity"] if case["numerics.viscosity"] == "laminar" else 0.0,
             turbulence=case["turbulence.model"] == "mixing-length",

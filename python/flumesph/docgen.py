@@ -9,7 +9,7 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from .schema import FIELDS, SECTIONS, Field
+from .schema import VALIDATED, FIELDS, SECTIONS, Field
 
 REGENERATE = "python -m flumesph.docgen > docs/case-reference.md"
 
@@ -42,12 +42,20 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
+def _default_cell(f: Field) -> str:
+    """The schema default (numerics.scheme = "sphysics"), and the validated scheme's value
+    per domain kind where that differs."""
+    text = f"`{_toml_literal(f.default)}`"
+    by_kind = [f"{kind} `{_toml_literal(values[f.key])}`" for kind, values in VALIDATED.items() if f.key in values]
+    return text + (f" (validated: {', '.join(by_kind)})" if by_kind else "")
+
+
 def _row(f: Field) -> str:
     cells = [
         f"`{f.key}`",
         _KIND_NAMES.get(f.kind, f.kind),
         f.unit,
-        f"`{_toml_literal(f.default)}`",
+        _default_cell(f),
         f.allowed(),
         f.doc,
     ]
@@ -68,6 +76,11 @@ def case_reference_markdown() -> str:
         "A case is a TOML file (or a preset) with the sections below; every key is optional and",
         "takes its default when absent. The same dotted keys work with `flumesph run --set KEY=VALUE`",
         "and `Case.with_overrides`. Units are SI; `-` marks a dimensionless number.",
+        "",
+        "Defaults: a field you do not set takes the preset's value (`flumesph presets`), else the",
+        "value of `numerics.scheme` for the domain kind (the \"validated\" scheme, the default, is",
+        "named beside the schema default below), else the schema default, which is SPHysics 2D's",
+        "(`numerics.scheme = \"sphysics\"`). A field you set always wins.",
     ]
     top = [f for f in FIELDS if "." not in f.key]
     if top:

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -11,13 +11,17 @@ DATA = Path(__file__).resolve().parent / "data"
 
 @dataclass(frozen=True)
 class Preset:
+    """`data`: the values of every scheme; `schemes`: what numerics.scheme adds on top
+    (the numerics and protocol that differ between "validated" and "sphysics")."""
+
     description: str
     data: dict[str, Any]
+    schemes: dict[str, dict[str, Any]] = field(default_factory=dict)
 
 
 PRESETS: dict[str, Preset] = {
     "still-water": Preset(
-        "A tank of water at rest (0.1 m wide, 50 mm deep): hydrostatic pressure, no drift.",
+        "A tank of water at rest (0.1 m wide, 50 mm deep): hydrostatic pressure, no drift. Validated numerics: Fourtakas density diffusion in place of the MLS filter.",
         {
             "name": "still-water",
             "domain": {"kind": "tank", "length": 0.1, "height": 0.08, "fluid_blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.05]}]},
@@ -25,6 +29,7 @@ PRESETS: dict[str, Preset] = {
             # Six wall layers fill the 2h support (two, as SPHysics lays them, let fluid creep
             # into the walls here); no density filter: MLS/Shepard on fluid neighbours only
             # undo the near-wall compression that holds the water up (docs/validation.md).
+            # The scheme decides the density diffusion (none in SPHysics).
             "numerics": {"dx": 0.0025, "viscosity": "artificial", "artificial_alpha": 0.1, "density_filter": "none", "wall_layers": 6},
             "initial": {"velocity": "rest"},
             "time": {"t_end": 1.0},
@@ -32,12 +37,12 @@ PRESETS: dict[str, Preset] = {
         },
     ),
     "poiseuille": Preset(
-        "Transient plane Poiseuille flow (Morris, Fox & Zhu 1997): plates 1 mm apart, ν = 1e-6 m²/s, F = 2e-4 m/s².",
+        "Transient plane Poiseuille flow (Morris, Fox & Zhu 1997): plates 1 mm apart, ν = 1e-6 m²/s, F = 2e-4 m/s². Verifies SPHysics' laminar viscosity and walls: SPHysics numerics (the channel has no validated alternative).",
         {
             "name": "poiseuille",
             "domain": {"kind": "channel", "length": 0.001, "height": 0.001, "gravity": 0.0},
             "fluid": {"viscosity": 1.0e-6, "sound_speed": 0.01},
-            "numerics": {"dx": 5.0e-5, "density_filter": "none", "wall_layers": 6},
+            "numerics": {"scheme": "sphysics", "dx": 5.0e-5, "density_filter": "none", "wall_layers": 6},
             "body_force": {"x": 2.0e-4},
             "initial": {"velocity": "rest"},
             "time": {"t_end": 1.0},
@@ -45,24 +50,24 @@ PRESETS: dict[str, Preset] = {
         },
     ),
     "incline": Preset(
-        "Laminar free-surface flow down a periodic incline (20 mm deep, S₀ = 0.02, ν = 5e-3 m²/s): u(y) = (g sinθ/ν)(Hy − y²/2).",
+        "Laminar free-surface flow down a periodic incline (20 mm deep, S₀ = 0.02, ν = 5e-3 m²/s): u(y) = (g sinθ/ν)(Hy − y²/2). Verifies SPHysics' laminar viscosity: SPHysics numerics (the validated flume numerics miss this profile by 7 %, docs/validation.md).",
         {
             "name": "incline",
             "domain": {"kind": "flume", "length": 0.02, "depth": 0.02, "slope": 0.02},
             "fluid": {"viscosity": 5.0e-3, "sound_speed": 10.0},
-            "numerics": {"dx": 0.001},
+            "numerics": {"scheme": "sphysics", "dx": 0.001},
             "initial": {"velocity": "rest"},
             "time": {"t_end": 0.3},
             "output": {"snapshot_interval": 0.05, "timeseries_interval": 0.002},
         },
     ),
     "flume": Preset(
-        "The paper's numerical channel over a smooth bed: 0.2 m periodic, 46 mm deep, Δx 1.5 mm, laminar + Smagorinsky SPS, MLS/30, c₀ 60 m/s, S₀ 0.004.",
+        "The paper's numerical channel over a smooth bed: 0.2 m periodic, 46 mm deep, Δx 1.5 mm, laminar + Smagorinsky SPS, MLS/30, c₀ 60 m/s, S₀ 0.004. SPHysics numerics: the channel SPHysics 2D's speed is measured on (flumesph bench).",
         {
             "name": "flume",
             "domain": {"kind": "flume", "length": 0.2, "depth": 0.046, "slope": 0.004},
             "fluid": {"sound_speed": 60.0},
-            "numerics": {"dx": 0.0015, "h_over_dx": 1.5, "kernel": "cubic-spline", "cfl": 0.15, "xsph_epsilon": 0.0, "density_filter": "mls", "filter_interval": 30},
+            "numerics": {"scheme": "sphysics", "dx": 0.0015, "h_over_dx": 1.5, "kernel": "cubic-spline", "cfl": 0.15, "xsph_epsilon": 0.0, "density_filter": "mls", "filter_interval": 30},
             "turbulence": {"model": "smagorinsky"},
             "initial": {"velocity": 0.28},
             "time": {"t_end": 2.0},
@@ -107,25 +112,34 @@ def condition(n: int) -> Preset:
         reference["surface_sigma"] = float(TABLE2[n]["measured_sigma_mm"]) * 1e-3
     return Preset(
         f"Laboratory condition {n} (Table 1): h_w = {h_w * 1e3:g} mm, S₀ = {r['bed_slope']}, U = {U:g} m/s; "
-        f"spheres D = 25 mm, h_d = {hd * 1e3:g} mm, mixing-length SPS, bed drag.",
+        f"spheres D = 25 mm, h_d = {hd * 1e3:g} mm, mixing-length SPS, bed drag. Validated numerics at Δx 1.5 mm from the column profile, window T-3T (T = U/(2gS₀)).",
         {
             "name": f"condition-{n}",
             "domain": {"kind": "flume", "length": 0.2, "depth": round(depth, 9), "slope": float(r["bed_slope"])},
             "fluid": {"viscosity": 1.0e-6, "sound_speed": 60.0},
-            # The modified DBC bed (6 layers), not the paper's DBC: DBC's wall-density ratchet
-            # takes ~1.8 Pa of a 1.8 Pa weight per bed area at the start and lifts the flow
-            # off the bed; with mdbc U is closer to Table 1 in all four conditions compared
-            # over 30 s at 3 mm (docs/validation.md). The paper's wall: --set
-            # numerics.boundary=dbc --set numerics.wall_layers=2.
-            "numerics": {"dx": 0.0015, "h_over_dx": 1.5, "kernel": "cubic-spline", "cfl": 0.15, "xsph_epsilon": 0.0, "density_filter": "mls", "filter_interval": 30,
-                         "boundary": "mdbc", "wall_layers": 6},
+            # The modified DBC bed (6 layers) in both schemes, not the paper's DBC: DBC's
+            # wall-density ratchet takes ~1.8 Pa of a 1.8 Pa weight per bed area at the start
+            # and lifts the flow off the bed; with mdbc U is closer to Table 1 in all four
+            # conditions compared over 30 s at 3 mm (docs/validation.md). The paper's wall:
+            # --set numerics.boundary=dbc --set numerics.wall_layers=2.
+            "numerics": {"dx": 0.0015, "h_over_dx": 1.5, "cfl": 0.15, "xsph_epsilon": 0.0, "filter_interval": 30, "boundary": "mdbc", "wall_layers": 6},
             "turbulence": {"model": "mixing-length", "kappa": 0.41, "lambda": 0.09},
             "bed": {"drag": True, "sphere_diameter": SPHERE_DIAMETER, "roughness_height": round(hd, 9), "drag_coefficient": 0.8, "unit_width": UNIT_WIDTH, "datum_below_top": DATUM_BELOW_TOP},
-            "initial": {"velocity": U},
-            "time": {"t_end": 120.0},
             "statistics": {"start": "auto"},
             "reference": reference,
             "output": {"snapshot_interval": 1.0, "timeseries_interval": 0.05},
+        },
+        {
+            # From the column profile, the flow is within a few per cent of its steady state
+            # at once and relaxes on T = U/(2 g S₀): window T to 3T. c₀ = 15 m/s gave the
+            # U of c₀ = 60 within 0.05 % with these numerics (docs/performance.md).
+            "validated": {"fluid": {"sound_speed": 15.0}, "initial": {"velocity": "column"}, "time": {"t_end": "auto"}},
+            "sphysics": {
+                "fluid": {"sound_speed": 60.0},
+                "numerics": {"kernel": "cubic-spline", "density_filter": "mls", "integrator": "predictor-corrector", "shifting": 0.0, "wall_offset": 0.0},
+                "initial": {"velocity": U},
+                "time": {"t_end": 120.0},
+            },
         },
     )
 

@@ -61,8 +61,8 @@ FIELDS: tuple[Field, ...] = (
     # domain
     F("domain.kind", "choice", "flume", "", "Geometry: periodic flume with a bed and a free surface; periodic channel between a bed and a lid; or a closed tank with fluid blocks.", choices=("flume", "channel", "tank")),
     F("domain.length", "float", 0.2, "m", "Streamwise length (the period for flume and channel), rounded to a whole number of Δx.", low=0.0, low_open=True, high=100.0),
-    F("domain.depth", "float", 0.046, "m", "Flume: initial water depth above the bed (total depth H), rounded to a whole number of Δx.", low=0.0, low_open=True, high=10.0),
-    F("domain.height", "float", 0.05, "m", "Channel: plate spacing; tank: wall height.", low=0.0, low_open=True, high=100.0),
+    F("domain.depth", "float", 0.046, "m", "Flume: initial water depth above the bed (total depth H), laid out exactly: round(H/Δx) rows H/round(H/Δx) apart, each particle of mass ρΔxΔy.", low=0.0, low_open=True, high=10.0),
+    F("domain.height", "float", 0.05, "m", "Channel: plate spacing, laid out exactly as domain.depth; tank: wall height, rounded to a whole number of Δx.", low=0.0, low_open=True, high=100.0),
     F("domain.slope", "float", 0.0, "-", "Bed slope S₀ = tan θ; gravity is tilted to g(sin θ, −cos θ).", low=-1.0, high=1.0),
     F("domain.gravity", "float", 9.81, "m/s²", "Magnitude of gravity.", low=0.0, high=100.0),
     F("domain.fluid_blocks", "blocks", [], "m", "Tank: rectangles of fluid at the start."),
@@ -73,6 +73,7 @@ FIELDS: tuple[Field, ...] = (
     F("fluid.eos", "choice", "tait", "", "Equation of state: Tait P = B[(ρ/ρ₀)^γ − 1] or linear P = c₀²(ρ − ρ₀).", choices=("tait", "linear")),
     F("fluid.gamma", "float", 7.0, "-", "Tait exponent γ.", low=1.0, high=10.0),
     # numerics
+    F("numerics.scheme", "choice", "validated", "", "Which numerics the unset fields default to. validated: the numerics that reproduce the 1D column model on the rough-bed conditions (flume: Wendland C2 kernel with particle shifting, modified DBC bed of 6 layers a quarter Δx below the bed line, no density filter, Verlet; tank: Fourtakas density diffusion in place of the MLS filter; the condition presets add their protocol: column-profile start, c₀ 15 m/s, window from the relaxation time) (docs/validation.md). sphysics: the paper's SPHysics 2D numerics and protocol (cubic spline with the tensile correction, MLS filter every 30 steps, predictor-corrector; conditions: uniform start at Table 1's U, c₀ 60 m/s, 120 s, statistics after 100 s; the bed stays mdbc, the paper's DBC is numerics.boundary = \"dbc\" with numerics.wall_layers = 2). Fields you set yourself win over either.", choices=("validated", "sphysics")),
     F("numerics.dx", "float", 0.0015, "m", "Initial particle spacing Δx.", low=0.0, low_open=True, high=1.0),
     F("numerics.h_over_dx", "float", 1.5, "-", "Smoothing length h as a multiple of Δx.", low=1.0, high=3.0),
     F("numerics.kernel", "choice", "cubic-spline", "", "Smoothing kernel.", choices=("cubic-spline", "wendland-c2")),
@@ -92,7 +93,7 @@ FIELDS: tuple[Field, ...] = (
     F("numerics.diffusion_delta", "float", 0.1, "-", "δ of the density diffusion (Molteni & Colagrossi; DualSPHysics: 0.1).", low=0.0, high=1.0),
     F("numerics.boundary", "choice", "dbc", "", "Wall treatment: dbc (dynamic boundary particles, Dalrymple & Knio 2001: each wall particle's density follows its own continuity equation, clamped to ρ ≥ ρ₀; SPHysics, the paper), mdbc (modified DBC after English et al. 2022: before each force evaluation every wall particle takes the fluid density fitted at its mirror image across the wall line, carried down the hydrostatic gradient; removes DBC's wall-density ratchet, the gap it opens over a flume bed and most of the bed friction. mdbc needs numerics.wall_layers = 6 (the first fluid row's kernel reach below the bed) and a flume or channel (docs/numerics.md).", choices=("dbc", "mdbc")),
     F("numerics.wall_layers", "int", 2, "-", "Layers of dynamic boundary particles, Δx/2 apart, staggered (SPHysics: 2).", low=1, high=12),
-    F("numerics.wall_offset", "float", 0.0, "-", "Depth of the first wall layer below the wall line, in Δx (flume and channel). 0 puts it on the line (SPHysics, the paper). Each wall particle stands for a strip Δx/2 high, so at 0 the top layer overlaps the first fluid row by Δx/4, and with particle shifting that row lifts by about Δx/4. 0.25 ends the strip on the line. Not yet validated on the conditions (docs/validation.md).", low=0.0, high=1.0),
+    F("numerics.wall_offset", "float", 0.0, "-", "Depth of the first wall layer below the wall line, in Δx (flume and channel). 0 puts it on the line (SPHysics, the paper). Each wall particle stands for a strip Δx/2 high, so at 0 the top layer overlaps the first fluid row by Δx/4, and with particle shifting that row lifts by about Δx/4. 0.25 ends the strip on the line (the validated flume numerics).", low=0.0, high=1.0),
     F("numerics.neighbour_skin", "float", 0.05, "-", "Verlet-list skin as a fraction of the support 2h.", low=0.0, high=1.0),
     F("numerics.dt_min", "float", 1.0e-9, "s", "A time step below this is reported as a blow-up.", low=0.0, low_open=True, high=1.0),
     F("numerics.density_band", "float", 0.2, "-", "A density outside ρ₀(1 ± band) is reported as a blow-up.", low=0.0, low_open=True, high=10.0),
@@ -122,11 +123,12 @@ FIELDS: tuple[Field, ...] = (
     F("initial.velocity", "float-or-choice", "rest", "m/s", "Initial streamwise velocity: a number (uniform), \"rest\", \"profile\" (the table initial.profile_y, initial.profile_u), or \"column\" (the steady 1D column-model profile of this case; flume only).", low=-100.0, high=100.0, choices=("rest", "profile", "column")),
     F("initial.profile_y", "floats", [], "m", "Heights of the initial velocity table (increasing)."),
     F("initial.profile_u", "floats", [], "m/s", "Velocities of the initial velocity table."),
-    F("time.t_end", "float", 1.0, "s", "Simulated time to run to.", low=0.0, low_open=True, high=1e6),
-    F("statistics.start", "float-or-choice", "auto", "s", "Start of the averaging window for summary statistics. \"auto\": 3 T after a start from the column profile, where T = U/(2 g S₀) is the e-folding time of the bulk momentum balance (flume with a slope), otherwise the paper's t_end − 20 s (100 s of a 120 s run) when t_end ≥ 40 s, else the second half of the run; never past t_end/2 for runs shorter than that.", low=0.0, high=1e6, choices=("auto",)),
+    F("time.t_end", "float-or-choice", 1.0, "s", "Simulated time to run to. \"auto\": 3 T after a start from the column profile, where T = U/(2 g S₀) is the e-folding time of the bulk momentum balance (flume with a slope; U the column model's), otherwise the paper's 120 s.", low=0.0, low_open=True, high=1e6, choices=("auto",)),
+    F("statistics.start", "float-or-choice", "auto", "s", "Start of the averaging window for summary statistics. \"auto\": T after a start from the column profile (T as in time.t_end), otherwise the paper's t_end − 20 s (100 s of a 120 s run) when t_end ≥ 40 s, else the second half of the run; never past t_end/2.", low=0.0, high=1e6, choices=("auto",)),
     F("statistics.interval", "float", 0.05, "s", "Simulated time between statistics samples (profiles, depth-averaged velocity, surface).", low=0.0, low_open=True, high=1e6),
     F("statistics.steady_window", "float", 30.0, "s", "Steady-state rule (paper 4.1): the depth-averaged velocity stays within ±statistics.steady_tolerance of its mean over a window this long.", low=0.0, low_open=True, high=1e6),
     F("statistics.steady_tolerance", "float", 0.02, "-", "Relative band of the steady-state rule.", low=0.0, low_open=True, high=1.0),
+    F("statistics.drift_tolerance", "float", 0.005, "-", "Steady test of the statistics window (summary.json window_steady): every sample of the depth-averaged velocity within ±statistics.steady_tolerance of the window's mean, and its linear drift changing it by less than this fraction over the window.", low=0.0, low_open=True, high=1.0),
     F("statistics.profile_columns", "int", 16, "-", "Number of x positions at which profiles are sampled (then averaged over x).", low=1, high=10000),
     F("statistics.dy", "float", 0.0005, "m", "Vertical spacing of the statistics grid (profiles and stats.nc).", low=1e-6, high=1.0),
     # water-surface gauges (paper Eq. 22)
@@ -150,4 +152,27 @@ FIELDS: tuple[Field, ...] = (
 )
 
 BY_KEY: dict[str, Field] = {f.key: f for f in FIELDS}
+
+# What numerics.scheme = "validated" changes against the defaults above (which are SPHysics
+# 2D's), by domain kind; the presets add their own protocol on top (presets.py). The flume
+# values are the numerics that land on the column model in all 8 conditions
+# (docs/validation.md, "Particle order"); the tank's the density diffusion that holds still
+# water to 1.1 % of hydrostatic where the MLS filter scatters it by 9 %. The channel has no
+# validated alternative yet.
+VALIDATED: dict[str, dict[str, Any]] = {
+    "flume": {
+        "numerics.kernel": "wendland-c2",
+        "numerics.shifting": 2.0,
+        "numerics.density_filter": "none",
+        "numerics.integrator": "verlet",
+        "numerics.boundary": "mdbc",
+        "numerics.wall_layers": 6,
+        "numerics.wall_offset": 0.25,
+    },
+    "channel": {},
+    "tank": {
+        "numerics.density_filter": "none",
+        "numerics.density_diffusion": "fourtakas",
+    },
+}
 SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(f.key.split(".")[0] for f in FIELDS if "." in f.key))

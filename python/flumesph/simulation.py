@@ -28,7 +28,7 @@ def core_config(case: Case) -> dict[str, Any]:
     dx = case["numerics.dx"]
     kernel = case["numerics.kernel"]
     tens = case["numerics.tensile_correction"]
-    depth = round(case["domain.depth"] / dx) * dx
+    depth = case["domain.depth"]
     return {
         "dx": dx,
         "h": case.h,
@@ -265,7 +265,7 @@ class Simulation:
     def run(self, progress: bool = False) -> dict[str, Any]:
         """Runs to time.t_end with the output schedule; returns the summary. On Ctrl-C or
         a blow-up the outputs so far are written before the exception propagates."""
-        t_end = self.case["time.t_end"]
+        t_end = self.case.t_end
         snap_dt = self.case["output.snapshot_interval"] or t_end / 20
         ts_dt = self.case["output.timeseries_interval"] or t_end / 500
         stat_dt = self.case["statistics.interval"]
@@ -417,7 +417,6 @@ class Simulation:
         if self.statistics is not None:
             out.update(self.statistics.summary())
             if self.gauges is not None and len(self.gauges.t) >= 2:
-                out["water_depth_particles_mm"] = out["water_depth_mm"]
                 out.update(self.gauges.summary())
         else:
             start = self.case.statistics_start

@@ -4,8 +4,8 @@ core's Shepard probe; the Python layer never loops over particles).
 Every `statistics.interval` of simulated time:
 - the depth-averaged velocity: the mean u of the fluid particles above the datum y₀ (each
   particle stands for the same volume Δx², so this is the average over [y₀, surface]);
-- the surface elevation: per x-bin of width 2h, the highest fluid particle plus Δx/2 (its
-  own half cell), averaged over the bins (the same estimate the mixing-length closure uses
+- the surface elevation: per x-bin of width 2h, the highest fluid particle plus Δy/2 (its
+  own half cell, Δy the row spacing of the layout), averaged over the bins (the same estimate the mixing-length closure uses
   for the column depth; the ∇·r gauges of the analysis refine it).
 Inside the statistics window (t ≥ statistics.start), also a grid of probe points
 (`statistics.profile_columns` x positions × heights every `statistics.dy`): running sums of
@@ -23,7 +23,20 @@ import numpy as np
 if TYPE_CHECKING:
     from .simulation import Simulation
 
-from .analysis import fit_ks, log_law, msep
+from .analysis import fit_ks, log_law, mean_confidence_interval, msep, relative_drift
+
+
+def window_is_steady(u: np.ndarray, window_s: float, drift_pct_per_s: float, tolerance: float, drift_tolerance: float) -> bool | None:
+    """The steady test of a statistics window: every sample of the depth-averaged velocity
+    within ±tolerance of the window's mean (the paper's rule, over the window), and the
+    linear drift changing it by less than drift_tolerance over the window. None without
+    samples."""
+    u = np.asarray(u, dtype=float)
+    if len(u) < 2 or not math.isfinite(drift_pct_per_s):
+        return None
+    m = u.mean()
+    band = bool(np.max(np.abs(u - m)) <= tolerance * abs(m))
+    return band and abs(drift_pct_per_s) * window_s / 100.0 < drift_tolerance
 
 
 def steady_time(t: np.ndarray, u: np.ndarray, window: float, tolerance: float) -> float | None:
@@ -48,6 +61,7 @@ class FlumeStatistics:
     def __init__(self, case) -> None:
         self.case = case
         self.dx = case["numerics.dx"]
+        self.dy = case.row_spacing
         self.datum = case.datum
         self.length = case["domain.length"]
         self.bin_width = 2 * case.h
@@ -76,7 +90,7 @@ class FlumeStatistics:
         top = np.full(self.nbins, -np.inf)
         np.maximum.at(top, b, y)
         top = top[np.isfinite(top)]
-        surface = float(top.mean() + 0.5 * self.dx) if top.size else float("nan")
+        surface = float(top.mean() + 0.5 * self.dy) if top.size else float("nan")
         return u_da, surface
 
     def sample(self, sim: "Simulation") -> dict[str, float]:
@@ -161,11 +175,21 @@ class FlumeStatistics:
         case = self.case
         t, u_da, surf = np.asarray(self.t), np.asarray(self.u_da), np.asarray(self.surface)
         w = self.window()
+        depth_mm = 1e3 * (surf[w] - self.datum)
+        u_ci, h_ci = mean_confidence_interval(u_da[w]), mean_confidence_interval(depth_mm)
+        u_drift, h_drift = relative_drift(t[w], u_da[w]), relative_drift(t[w], depth_mm)
+        span = float(t[w][-1] - t[w][0]) if w.sum() >= 2 else 0.0
+        finite = lambda v: v if v is not None and math.isfinite(v) else None  # noqa: E731
         out: dict[str, Any] = {
             "statistics_start_s": self.start,
             "statistics_samples": int(w.sum()),
             "depth_averaged_velocity_ms": float(np.mean(u_da[w])) if w.any() else None,
-            "water_depth_mm": float(1e3 * (np.mean(surf[w]) - self.datum)) if w.any() else None,
+            "depth_averaged_velocity_ci95_ms": finite(u_ci["half_width"]),
+            "depth_averaged_velocity_drift_pct_per_s": finite(u_drift),
+            "window_steady": window_is_steady(u_da[w], span, u_drift, case["statistics.steady_tolerance"], case["statistics.drift_tolerance"]),
+            "water_depth_mm": float(np.mean(depth_mm)) if w.any() else None,
+            "water_depth_ci95_mm": finite(h_ci["half_width"]),
+            "water_depth_drift_pct_per_s": finite(h_drift),
             "bed_shear_stress_pa": None,
             "fitted_ks_mm": None,
             "velocity_msep_pct": None,

@@ -82,7 +82,7 @@ class SurfaceGauges:
             return {}
         fluct = e - e.mean(axis=0)
         return {
-            "water_depth_mm": float(1e3 * (e.mean() - self.case.datum)),
+            "water_depth_divr_mm": float(1e3 * (e.mean() - self.case.datum)),
             "surface_sigma_mm": float(1e3 * fluct.std()),
             "surface_samples": int(len(e)),
         }

@@ -170,12 +170,12 @@ def poiseuille_error(sim) -> float:
 
 
 def incline_error(sim) -> float:
-    """L2 error / u_max of the fluid's u against the steady laminar incline profile, with the
-    depth as laid out (domain.depth rounded to whole Δx)."""
+    """L2 error / u_max of the fluid's u against the steady laminar incline profile (the
+    depth is laid out exactly)."""
     case = sim.case
     p = sim.particles()
     f = ~p["is_wall"]
-    H = round(case["domain.depth"] / case["numerics.dx"]) * case["numerics.dx"]
+    H = case["domain.depth"]
     ex = an.incline_profile(p["y"][f], case.gravity_vector()[0], case["fluid.viscosity"], H)
     return float(np.sqrt(np.mean((p["u"][f] - ex) ** 2)) / ex.max())
 

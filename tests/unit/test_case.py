@@ -5,7 +5,7 @@ import pytest
 
 import flumesph
 from flumesph import Case, CaseError
-from flumesph.schema import FIELDS
+from flumesph.schema import BY_KEY, FIELDS, VALIDATED
 
 
 def test_defaults_are_valid_and_resolved():
@@ -13,10 +13,33 @@ def test_defaults_are_valid_and_resolved():
     d = case.to_dict()
     assert d["numerics"]["dx"] == 0.0015
     assert d["fluid"]["sound_speed"] == 60.0
-    # every schema field is present in the resolved case
+    # every schema field is present in the resolved case: the schema default, or the
+    # validated scheme's value for a flume (the default kind)
+    assert case["numerics.scheme"] == "validated" and case["domain.kind"] == "flume"
     for f in FIELDS:
         section, _, leaf = f.key.partition(".")
-        assert (d[section][leaf] if leaf else d[section]) == f.default
+        assert (d[section][leaf] if leaf else d[section]) == VALIDATED["flume"].get(f.key, f.default)
+    # the sphysics scheme leaves every field at the schema default
+    paper = Case({"numerics": {"scheme": "sphysics"}})
+    for f in FIELDS:
+        assert paper[f.key] == (f.default if f.key != "numerics.scheme" else "sphysics")
+
+
+@pytest.mark.parametrize("kind", ["flume", "channel", "tank"])
+def test_the_scheme_supplies_the_fields_not_given_and_given_fields_win(kind):
+    data = {"domain": {"kind": kind, "fluid_blocks": [{"x": [0.0, 0.05], "y": [0.0, 0.02]}] if kind == "tank" else []}}
+    validated = Case(data)
+    for key, value in VALIDATED[kind].items():
+        assert validated[key] == value
+    # a field set in the file is kept under either scheme
+    mine = Case({**data, "numerics": {"kernel": "cubic-spline", "density_filter": "shepard"}})
+    assert (mine["numerics.kernel"], mine["numerics.density_filter"]) == ("cubic-spline", "shepard")
+    # switching the scheme afterwards changes only what was not given
+    paper = mine.with_overrides({"numerics.scheme": "sphysics"})
+    assert (paper["numerics.kernel"], paper["numerics.density_filter"]) == ("cubic-spline", "shepard")
+    for key in VALIDATED[kind]:
+        if key not in ("numerics.kernel", "numerics.density_filter"):
+            assert paper[key] == BY_KEY[key].default
 
 
 @pytest.mark.parametrize("name", list(flumesph.PRESETS))
@@ -123,7 +146,11 @@ def test_missing_file():
 def test_rounding_is_reported():
     case = Case.preset("flume")  # 0.2 m and 46 mm are not whole multiples of 1.5 mm
     assert any("domain.length" in n and "133" in n for n in case.notes)
-    assert any("domain.depth" in n and "31" in n for n in case.notes)
+    # the depth is laid out exactly (31 rows 46/31 mm apart), so it is not rounded
+    assert not any("domain.depth" in n for n in case.notes)
+    assert case.row_spacing == pytest.approx(0.046 / 31, rel=1e-15)
+    tank = Case.preset("still-water").with_overrides({"domain.height": 0.081})
+    assert any("domain.height" in n and "32" in n for n in tank.notes)
 
 
 def test_low_sound_speed_warns():

@@ -1,16 +1,15 @@
 """The reference runs kept across sessions (reference-runs/README.md): the 1.5 mm
-paper-protocol run of issue 5's target 2 took 10.5 h over five sessions, so it lived on in a
-committed checkpoint (finished, its outputs are committed beside it). These checks keep it
-usable: its case is the paper's protocol, the fast job it is compared with differs from it
-in the levers of target 2 and nothing else, and this build still resumes its checkpoint (a
-solver option added without a neutral default would make the build refuse it)."""
+paper-protocol run of issue 5's target 2 took 10.5 h over five sessions. It has finished, and
+its small outputs are kept. These checks keep it usable as a reference: its case is the
+paper's protocol, and the fast job it is compared with differs from it in the levers of
+target 2 and nothing else. Both were laid out before the depth was exact (46.5 mm for the
+nominal 46 mm), so this build no longer resumes their checkpoints, which are not kept."""
 import json
-import shutil
 from pathlib import Path
 
 import pytest
 
-from flumesph import Case, Simulation
+from flumesph import Case
 
 ROOT = Path(__file__).resolve().parents[2] / "reference-runs"
 REF = ROOT / "ref15"
@@ -18,12 +17,6 @@ FAST = ROOT / "fast15"
 
 # Target 2's levers: what the fast job may change against the reference.
 LEVERS = {"initial.velocity", "numerics.integrator", "fluid.sound_speed", "time.t_end", "statistics.start", "output.snapshot_interval"}
-
-
-def newest_checkpoint() -> tuple[Path, int]:
-    """The reference's newest committed checkpoint and its step (the number in its name)."""
-    newest = sorted(REF.glob("checkpoint_*.npz"))[-1]
-    return newest, int(newest.stem.split("_")[1])
 
 
 def case_values(path: Path) -> dict:
@@ -58,23 +51,10 @@ def test_fast_job_differs_from_the_reference_only_in_the_levers():
     assert {"initial.velocity", "numerics.integrator", "fluid.sound_speed"} <= differ
 
 
-@pytest.mark.skipif(not list(REF.glob("checkpoint_*.npz")), reason="no reference checkpoint committed")
-def test_committed_reference_checkpoint_resumes_on_this_build(tmp_path):
-    newest, step = newest_checkpoint()
-    run = tmp_path / "ref15"
-    (run / "checkpoint").mkdir(parents=True)
-    shutil.copy(REF / "case.toml", run / "case.toml")
-    shutil.copy(newest, run / "checkpoint" / newest.name)
-    sim = Simulation.load(run)
-    assert sim.steps == step
-    # a finished run's last checkpoint sits at t_end, within one step (Δt ≈ 5.6 µs here)
-    assert 0.0 < sim.time <= sim.case["time.t_end"] + 1e-5
-
-
 @pytest.mark.skipif(not (REF / "summary.json").exists(), reason="the reference has not finished")
 def test_finished_reference_outputs_belong_to_its_last_checkpoint():
     summary = json.loads((REF / "summary.json").read_text())
     assert summary["status"] == "completed"
-    assert summary["steps"] == newest_checkpoint()[1]
+    assert summary["steps"] == 21_393_213  # the run's last step (reference-runs/README.md)
     assert summary["statistics_start_s"] == 90.0 and abs(summary["t_end_s"] - 120.0) < 1e-6
     assert (REF / "profiles.csv").exists()

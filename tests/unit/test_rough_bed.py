@@ -13,7 +13,8 @@ from flumesph.statistics import fit_ks, log_law, msep, steady_time
 
 @pytest.mark.parametrize("n", range(1, 9))
 def test_condition_presets_follow_table1(n):
-    c = Case.preset(f"condition-{n}")
+    """Under numerics.scheme = "sphysics": the paper's numerics and protocol."""
+    c = Case.preset(f"condition-{n}").with_overrides({"numerics.scheme": "sphysics"})
     row = TABLE1[n]
     hd = (0.4 if n <= 5 else 0.32) * 0.025
     assert c["bed.roughness_height"] == pytest.approx(hd)
@@ -25,7 +26,49 @@ def test_condition_presets_follow_table1(n):
     assert (c["numerics.dx"], c["numerics.h_over_dx"], c["fluid.sound_speed"], c["numerics.cfl"]) == (0.0015, 1.5, 60.0, 0.15)
     assert (c["turbulence.model"], c["bed.drag"], c["bed.drag_coefficient"], c["numerics.filter_interval"]) == ("mixing-length", True, 0.8, 30)
     assert c.statistics_start == 100.0  # the paper's window: the last 20 s of 120 s
+    assert (c["numerics.kernel"], c["numerics.integrator"], c["numerics.density_filter"]) == ("cubic-spline", "predictor-corrector", "mls")
 
+
+@pytest.mark.parametrize("n", range(1, 9))
+def test_condition_presets_run_the_validated_recipe_by_default(n):
+    """No --set: the numerics that reproduce the column model (docs/validation.md), at the
+    paper's Δx, from the column profile, over the window T … 3T of the relaxation time
+    T = U/(2 g S₀) with the column model's U."""
+    c = Case.preset(f"condition-{n}")
+    assert c["numerics.scheme"] == "validated"
+    assert c["numerics.dx"] == 0.0015
+    assert (c["numerics.kernel"], c["numerics.shifting"], c["numerics.boundary"], c["numerics.wall_offset"]) == ("wendland-c2", 2.0, "mdbc", 0.25)
+    assert (c["numerics.density_filter"], c["numerics.integrator"], c["fluid.sound_speed"]) == ("none", "verlet", 15.0)
+    assert c["initial.velocity"] == "column" and c["time.t_end"] == "auto"
+    T = c.column().depth_averaged_velocity_ms / (2 * 9.81 * float(TABLE1[n]["bed_slope"]))
+    assert c.relaxation_time() == pytest.approx(T, rel=1e-4)  # tan θ = S₀ in the case, g the same
+    assert (c.statistics_start, c.t_end) == (pytest.approx(T, rel=1e-4), pytest.approx(3 * T, rel=1e-4))
+    # the physics (bed, closure, reference data) is the same under either scheme
+    paper = c.with_overrides({"numerics.scheme": "sphysics"})
+    for key in ("domain.depth", "domain.slope", "bed.roughness_height", "bed.unit_width", "turbulence.model", "reference.mean_velocity"):
+        assert c[key] == paper[key]
+
+
+def test_condition_8_relaxes_three_times_slower_than_condition_1():
+    t1, t8 = (Case.preset(f"condition-{n}").relaxation_time() for n in (1, 8))
+    assert 2.7 < t8 / t1 < 3.3, (t1, t8)
+
+
+def test_the_sphysics_scheme_resolves_to_the_presets_before_the_scheme_existed():
+    """tests/unit/data/sphysics_presets.json: every preset as it resolved before
+    numerics.scheme existed (written by that build). With the scheme set to "sphysics" each
+    resolves to the same values, field for field."""
+    import json
+    from pathlib import Path
+
+    from flumesph.presets import PRESETS
+
+    before = json.loads((Path(__file__).parent / "data" / "sphysics_presets.json").read_text())
+    assert sorted(before) == sorted(PRESETS)
+    for name, old in before.items():
+        new = Case.preset(name).with_overrides({"numerics.scheme": "sphysics"}).to_dict()
+        assert new["numerics"].pop("scheme") == "sphysics"
+        assert new == old, name
 
 def test_every_condition_field_can_be_overridden():
     c = Case.preset("condition-3").with_overrides({"numerics.dx": 0.002, "bed.drag_coefficient": 0.76, "domain.slope": 0.0025})
@@ -39,14 +82,17 @@ def test_column_start_needs_a_flume_with_forcing():
         Case.preset("condition-1").with_overrides({"initial.velocity": "column", "domain.slope": 0.0})
 
 
-def test_auto_statistics_start_after_a_column_start_is_three_relaxation_times():
-    c = Case.preset("condition-1").with_overrides({"initial.velocity": "column"})
+def test_auto_window_after_a_column_start_is_one_to_three_relaxation_times():
+    c = Case.preset("condition-1").with_overrides({"numerics.scheme": "sphysics", "initial.velocity": "column", "time.t_end": "auto"})
     u = c.column().depth_averaged_velocity_ms
     assert u == solve_case(c).depth_averaged_velocity_ms  # the cached solution is the column model's
     T = u / (2 * 9.81 * 0.004)
-    assert c.statistics_start == pytest.approx(3 * T, rel=1e-6)
+    assert c.statistics_start == pytest.approx(T, rel=1e-6)
+    assert c.t_end == pytest.approx(3 * T, rel=1e-6)
     short = c.with_overrides({"time.t_end": 2.0})
     assert short.statistics_start == 1.0  # never past half of a short run
+    # without a column start, "auto" is the paper's 120 s
+    assert c.with_overrides({"initial.velocity": 0.28}).t_end == 120.0
 
 
 def test_half_chord_and_mixing_length_hand_values():

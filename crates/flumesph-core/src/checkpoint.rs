@@ -107,7 +107,7 @@ fn digest(bytes: &[u8]) -> u64 {
 /// the value that means "as before the field existed". A field at that value is left out of
 /// the digested text, so checkpoints of earlier versions still resume when the new option is
 /// not used. Add a field here when it is added to `SolverConfig` with a neutral default.
-const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false")];
+const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None")];
 
 /// The digested text: the configuration's Debug text with the thread settings normalised and
 /// the `ADDED_FIELDS` that hold their neutral value removed.

@@ -269,6 +269,10 @@ pub struct SolverConfig {
     pub body_force: [Real; 2],
     /// Period in x, m (None: not periodic).
     pub periodic_length: Option<Real>,
+    /// Vertical spacing Δy of the laid-out fluid rows, m (set by `Solver::from_geometry`;
+    /// None: Δx). The column-depth estimate adds Δy/2 to the highest particle.
+    #[serde(default)]
+    pub row_spacing: Option<Real>,
     /// Wall treatment.
     #[serde(default)]
     pub boundary: BoundaryKind,
@@ -333,6 +337,7 @@ impl SolverConfig {
             gravity: [0.0, -9.81],
             body_force: [0.0, 0.0],
             periodic_length: None,
+            row_spacing: None,
             boundary: BoundaryKind::Dynamic,
             wall_planes: None,
             neighbour_skin: 0.05,

@@ -1,7 +1,9 @@
 //! Initial particle layouts: the periodic flume, the periodic channel and the tank.
 //!
-//! Fluid particles sit at cell centres ((i+½)Δx, (j+½)Δx), so a layer of depth H holds
-//! H/Δx rows and its mass is exactly that of the water it represents. Walls are dynamic
+//! Fluid particles sit at cell centres ((i+½)Δx, (j+½)Δy). In a tank Δy = Δx; in a flume
+//! or channel the layer of depth H holds n = round(H/Δx) rows at Δy = H/n, so the laid-out
+//! depth is H exactly at every Δx (not n Δx), and each particle's mass ρΔxΔy is that of
+//! the water it represents. Walls are dynamic
 //! boundary particles laid as in SPHysics 2D: staggered layers Δx/2 apart, each particle
 //! of mass ½ρ₀Δx² (so the wall's number density matches ρ₀). The first layer sits on
 //! the wall line (y = 0 for a bed), or `wall_offset` Δx outside it in a flume or channel,
@@ -100,6 +102,8 @@ pub struct Layout {
     pub wall_planes: Option<WallPlanes>,
     /// Highest fluid level at start, m.
     pub surface: Real,
+    /// Vertical spacing Δy of the fluid rows, m (Δx in a tank).
+    pub row_spacing: Real,
 }
 
 /// One row of `nx` wall particles at height y (wall layer k: odd layers staggered by Δx/2).
@@ -110,13 +114,14 @@ fn wall_row(p: &mut Particles, nx: usize, dx: Real, k: usize, y: Real, rho: Real
     }
 }
 
-/// `ny` rows of `nx` fluid particles at the cell centres, density ρ(y), velocity `initial`.
-fn fluid_rows(p: &mut Particles, nx: usize, ny: usize, dx: Real, rho_at: impl Fn(Real) -> Real, initial: &InitialVelocity) {
+/// `ny` rows of `nx` fluid particles at the centres of Δx × Δy cells, density ρ(y),
+/// mass ρ(y)ΔxΔy, velocity `initial`.
+fn fluid_rows(p: &mut Particles, nx: usize, ny: usize, dx: Real, dy: Real, rho_at: impl Fn(Real) -> Real, initial: &InitialVelocity) {
     for j in 0..ny {
-        let y = (j as Real + 0.5) * dx;
+        let y = (j as Real + 0.5) * dy;
         let rho = rho_at(y);
         for i in 0..nx {
-            p.push((i as Real + 0.5) * dx, y, initial.at(y), 0.0, rho, rho * dx * dx, ParticleKind::Fluid);
+            p.push((i as Real + 0.5) * dx, y, initial.at(y), 0.0, rho, rho * dx * dy, ParticleKind::Fluid);
         }
     }
 }
@@ -144,34 +149,36 @@ pub fn build(
         GeometrySpec::Flume { length, depth } => {
             let nx = cells("domain.length", *length, dx)?;
             let ny = cells("domain.depth", *depth, dx)?;
-            let depth = &(ny as Real * dx);
+            let dy = *depth / ny as Real;
             for k in 0..wall_layers {
                 let y = -(k as Real * 0.5 + wall_offset) * dx;
                 wall_row(&mut p, nx, dx, k, y, hydro(*depth, y).max(rho0), wall_mass);
             }
-            fluid_rows(&mut p, nx, ny, dx, |y| hydro(*depth, y), initial);
+            fluid_rows(&mut p, nx, ny, dx, dy, |y| hydro(*depth, y), initial);
             Ok(Layout {
                 particles: p,
                 periodic_length: Some(nx as Real * dx),
-                surface: ny as Real * dx,
+                surface: *depth,
+                row_spacing: dy,
                 wall_planes: Some(WallPlanes { y_lo: Some(0.0), ..Default::default() }),
             })
         }
         GeometrySpec::Channel { length, height } => {
             let nx = cells("domain.length", *length, dx)?;
             let ny = cells("domain.height", *height, dx)?;
-            let height = &(ny as Real * dx);
+            let dy = *height / ny as Real;
             for k in 0..wall_layers {
                 let out = (k as Real * 0.5 + wall_offset) * dx;
                 for y in [-out, *height + out] {
                     wall_row(&mut p, nx, dx, k, y, hydro(*height, y).max(rho0), wall_mass);
                 }
             }
-            fluid_rows(&mut p, nx, ny, dx, |y| hydro(*height, y), initial);
+            fluid_rows(&mut p, nx, ny, dx, dy, |y| hydro(*height, y), initial);
             Ok(Layout {
                 particles: p,
                 periodic_length: Some(nx as Real * dx),
-                surface: ny as Real * dx,
+                surface: *height,
+                row_spacing: dy,
                 wall_planes: Some(WallPlanes { y_lo: Some(0.0), y_hi: Some(*height), ..Default::default() }),
             })
         }
@@ -262,6 +269,7 @@ pub fn build(
                 particles: p,
                 periodic_length: None,
                 surface,
+                row_spacing: dx,
                 wall_planes: None,
             })
         }
@@ -319,10 +327,36 @@ mod tests {
             &InitialVelocity::Rest,
         )
         .unwrap();
-        // The paper's channel: 133 columns × (31 fluid + 2 wall rows) = 4389 particles.
+        // The paper's channel: 133 columns × (31 fluid + 2 wall rows) = 4389 particles; the
+        // length is a whole number of Δx, the depth is exact (31 rows 46/31 mm apart).
         assert_eq!(l.particles.len(), 4389);
         assert!((l.periodic_length.unwrap() - 0.1995).abs() < 1e-12);
-        assert!((l.surface - 0.0465).abs() < 1e-12);
+        assert!((l.surface - 0.046).abs() < 1e-12);
+        assert!((l.row_spacing - 0.046 / 31.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_laid_out_depth_and_mass_are_exact_at_every_spacing() {
+        let eos = Eos::new(EosKind::Tait, 1000.0, 60.0, 7.0);
+        let depth = 0.046;
+        for dx in [0.001, 0.0015, 0.002, 0.003] {
+            let l = build(&GeometrySpec::Flume { length: 0.06, depth }, dx, 2, 0.0, &eos, 9.81, &InitialVelocity::Rest).unwrap();
+            let p = &l.particles;
+            let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == ParticleKind::Fluid).collect();
+            let nx = (0.06 / dx).round();
+            let dy = l.row_spacing;
+            // the top row's half-cell ends on the surface: depth exact to rounding
+            let top = fluid.iter().map(|&i| p.y[i]).fold(Real::NEG_INFINITY, Real::max);
+            assert!((top + 0.5 * dy - depth).abs() < 1e-12, "dx {dx}: top {top}, dy {dy}");
+            assert!((dy - dx).abs() <= 0.5 * dx * dx / depth + 1e-15, "dx {dx}: dy {dy}");
+            // Σ m = ∫ρ dA over the laid-out area, with ρ the hydrostatic density of each row
+            let m: Real = fluid.iter().map(|&i| p.mass[i]).sum();
+            let exact: Real = fluid.iter().map(|&i| p.rho[i] * dx * dy).sum();
+            assert!((m - exact).abs() < 1e-12 * exact, "dx {dx}: {m} vs {exact}");
+            let area = nx * dx * depth;
+            let volume: Real = fluid.iter().map(|&i| p.mass[i] / p.rho[i]).sum();
+            assert!((volume - area).abs() < 1e-12 * area, "dx {dx}: Σ m/ρ {volume} vs {area}");
+        }
     }
 
     #[test]

@@ -145,6 +145,8 @@ impl Solver {
         let layout = geometry::build(spec, config.dx, wall_layers, config.wall_offset, &eos, g_normal, initial)?;
         config.periodic_length = layout.periodic_length;
         config.wall_planes = layout.wall_planes;
+        // None where the rows are Δx apart, so checkpoints written before the field resume.
+        config.row_spacing = (layout.row_spacing != config.dx).then_some(layout.row_spacing);
         Self::new(config, layout.particles)
     }
 
@@ -329,7 +331,7 @@ impl Solver {
             x0,
             nbins,
             self.periodic.length.is_some(),
-            0.5 * self.config.dx,
+            0.5 * self.config.row_spacing.unwrap_or(self.config.dx),
             &mut self.surface_bins,
         );
     }

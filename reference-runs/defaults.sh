@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The 8 laboratory conditions with the defaults (`flumesph run condition-N`, no --set), the
+# table of docs/validation.md "The 8 conditions with the defaults". Two queues of one thread
+# each (same bits as any thread count), so the two cores hold both.
+#   reference-runs/defaults.sh start    start (or continue) both queues in the background
+#   reference-runs/defaults.sh stop     SIGTERM the runs (each writes a checkpoint) and copy
+#                                       each run's small outputs and newest checkpoint into
+#                                       reference-runs/defaults/ to commit
+#   reference-runs/defaults.sh status   where each run is
+# A run whose folder is in reference-runs/defaults/ but not under runs/defaults/ is restored
+# from there first, so a fresh clone continues it.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+source reference-runs/numerics.sh
+FLUMESPH=${FLUMESPH:-.venv/bin/flumesph}
+RUNS=runs/defaults
+KEEP=reference-runs/defaults
+QUEUE_A=(8 1 2 4)
+QUEUE_B=(3 5 6 7)
+
+one() {  # one N: run condition N to its end (resuming where a checkpoint exists)
+  local n=$1 dir=$RUNS/condition-$1
+  finished "$dir" && return 0
+  if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/condition-$n/checkpoint" ]; then
+    mkdir -p "$dir" && cp -r "$KEEP/condition-$n/." "$dir/"
+  fi
+  local t0=$(date +%s)
+  if [ -d "$dir/checkpoint" ]; then
+    "$FLUMESPH" run "$dir" --resume --set numerics.threads=1 --no-progress
+  else
+    "$FLUMESPH" run condition-$n --out "$dir" --set numerics.threads=1 --no-progress
+  fi
+  echo "condition-$n: exit $? after $(( $(date +%s) - t0 )) s of wall time" >> "$RUNS/queue.log"
+}
+
+queue() { for n in "$@"; do one "$n" || return; done; }
+
+keep() {  # copy what the table and the next session need
+  for dir in "$RUNS"/condition-*; do
+    [ -d "$dir" ] || continue
+    local to=$KEEP/$(basename "$dir")
+    rm -rf "$to" && mkdir -p "$to"
+    cp "$dir"/{case.toml,summary.json,timeseries.csv,profiles.csv,stats.nc,surface.nc} "$to/" 2>/dev/null
+    if ! finished "$dir"; then
+      mkdir -p "$to/checkpoint"
+      cp "$(ls "$dir"/checkpoint/checkpoint_*.npz | tail -1)" "$to/checkpoint/"
+    fi
+  done
+}
+
+case "${1:-status}" in
+  start)
+    mkdir -p "$RUNS"
+    nohup bash "$0" queue "${QUEUE_A[@]}" > "$RUNS/queue_a.log" 2>&1 &
+    nohup bash "$0" queue "${QUEUE_B[@]}" > "$RUNS/queue_b.log" 2>&1 &
+    echo "started; logs in $RUNS/queue_{a,b}.log" ;;
+  queue) shift; queue "$@" ;;
+  stop)
+    pkill -TERM -f "bash $0 queue" ; pkill -TERM -f "flumesph run.*$RUNS" ; sleep 20
+    keep ;;
+  keep) keep ;;
+  status)
+    for dir in "$RUNS"/condition-*; do
+      [ -d "$dir" ] && python3 -c "import json,sys; s=json.load(open('$dir/summary.json')); print('$dir', s['status'], round(s['t_end_s'],2), 's', s['steps'], 'steps', round(s['wall_time_s']), 's wall')" 2>/dev/null
+    done ;;
+esac
