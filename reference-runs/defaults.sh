@@ -15,8 +15,8 @@ source reference-runs/numerics.sh
 FLUMESPH=${FLUMESPH:-.venv/bin/flumesph}
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
-QUEUE_A=(8 1 2 4)
-QUEUE_B=(3 5 6 7)
+QUEUE_A=(1 2 5 8)
+QUEUE_B=(3 6 4 7)
 
 one() {  # one N: run condition N to its end (resuming where a checkpoint exists)
   local n=$1 dir=$RUNS/condition-$1

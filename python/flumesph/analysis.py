@@ -122,14 +122,14 @@ def nezu_nakagawa(y: np.ndarray, depth: float) -> tuple[np.ndarray, np.ndarray]:
 
 # water surface ------------------------------------------------------------------------
 def surface_statistics(elevation: np.ndarray, bins: int = 40) -> dict:
-    """Mean, σ of the fluctuation h' = h − mean_t(h) (per gauge, pooled), and its PDF
-    with a Gaussian fit. `elevation`: (time, gauge) or (time,), m."""
+    """Mean, σ of the fluctuation h' (`fluctuations`: per gauge, less its line in time;
+    pooled), and its PDF with a Gaussian fit. `elevation`: (time, gauge) or (time,), m."""
     from scipy import stats
 
     e = np.asarray(elevation, dtype=float)
     if e.ndim == 1:
         e = e[:, None]
-    fluct = (e - e.mean(axis=0)).ravel()
+    fluct = fluctuations(e).ravel()
     density, edges = np.histogram(fluct, bins=bins, density=True)
     mu, sigma = stats.norm.fit(fluct)
     centres = 0.5 * (edges[1:] + edges[:-1])
@@ -147,48 +147,106 @@ def surface_statistics(elevation: np.ndarray, bins: int = 40) -> dict:
 
 
 def fluctuations(elevation: np.ndarray) -> np.ndarray:
-    """h'(t, x) = h − its time mean at each gauge."""
+    """h'(t, x): the elevation less, at each gauge, its least-squares line in time (equally
+    spaced samples). That removes the time mean the paper subtracts and also a slow rise or
+    fall of the whole surface (the layer's expansion), which would otherwise pass for a
+    fluctuation and correlate every gauge with every other at all lags."""
     e = np.asarray(elevation, dtype=float)
-    return e - e.mean(axis=0)
+    if e.ndim == 1:
+        return fluctuations(e[:, None])[:, 0]
+    n = len(e)
+    if n < 2:
+        return e - e.mean(axis=0)
+    s = np.arange(n) - 0.5 * (n - 1)
+    slope = (s @ (e - e.mean(axis=0))) / (s @ s)
+    return e - e.mean(axis=0) - np.outer(s, slope)
 
 
 def cross_correlation(a: np.ndarray, b: np.ndarray, dt: float, max_lag: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """R_ab(τ) = ⟨(a(t) − ā)(b(t + τ) − b̄)⟩ / (σ_a σ_b) (paper Eq. 23) at lags τ = k dt,
-    |k| ≤ max_lag; returns (τ, R)."""
+    |k| ≤ max_lag; returns (τ, R). Pass detrended signals (`fluctuations`) to keep a slow
+    trend out of R."""
     a = np.asarray(a, dtype=float) - np.mean(a)
     b = np.asarray(b, dtype=float) - np.mean(b)
     n = len(a)
     max_lag = n - 1 if max_lag is None else min(max_lag, n - 1)
     lags = np.arange(-max_lag, max_lag + 1)
     sa, sb = a.std(), b.std()
-    r = np.empty(len(lags))
-    for i, k in enumerate(lags):
-        if k >= 0:
-            r[i] = np.mean(a[: n - k] * b[k:])
-        else:
-            r[i] = np.mean(a[-k:] * b[: n + k])
-    return lags * dt, r / (sa * sb) if sa > 0 and sb > 0 else np.full(len(lags), np.nan)
+    if not (sa > 0 and sb > 0):
+        return lags * dt, np.full(len(lags), np.nan)
+    m = 1 << int(np.ceil(np.log2(2 * n)))
+    full = np.fft.irfft(np.conj(np.fft.rfft(a, m)) * np.fft.rfft(b, m), m)  # Σ_t a(t) b(t + k)
+    sums = np.concatenate([full[m - max_lag:], full[: max_lag + 1]])
+    counts = n - np.abs(lags)
+    return lags * dt, sums / counts / (sa * sb)
+
+
+# A travelling pattern: at least this many gauge separations whose correlation peak stands
+# this many times above the correlation's typical level (its median |R| over the lags), at a
+# non-zero lag, on one straight line lag = separation / celerity (coefficient of
+# determination at least CELERITY_MIN_R2). White noise reaches a ratio of about 4 (the
+# largest of ~200 lags of a Gaussian against its median absolute value: 2.7σ/0.67σ), so 6.
+CELERITY_MIN_SEPARATIONS = 3
+CELERITY_MIN_PEAK_TO_BASELINE = 6.0
+CELERITY_MIN_R2 = 0.8
+
+
+def celerity_fit(elevation: np.ndarray, x: np.ndarray, dt: float, max_separation: float = 0.06, max_lag_s: float = 2.0) -> dict:
+    """The speed of the surface patterns with the quality of its fit. For each gauge
+    separation s ≤ max_separation, the cross-correlation of the detrended gauges
+    (`fluctuations`) averaged over all pairs s apart; its peak within |τ| ≤ max_lag_s gives
+    the lag τ_s, the peak height P_s and the baseline B_s (median |R̄_s| over the lags).
+    Separations with P_s ≥ 6 B_s count; with at least three of them, at non-zero lags and on
+    a line τ = s/c (r² ≥ 0.8), the pattern travels at c = Σ s² / Σ s τ_s. Otherwise
+    `celerity_ms` is None and `verdict` says why. Returns celerity_ms, peak_to_baseline
+    (median P_s/B_s over all separations), r2, separations_used, verdict."""
+    h = fluctuations(elevation)
+    x = np.asarray(x, dtype=float)
+    n = len(h)
+    max_lag = max(1, min(n // 2, int(round(max_lag_s / dt))))
+    spacing = float(np.min(np.diff(x))) if len(x) > 1 else 0.0
+    rows = []
+    for k in range(1, len(x)):
+        s = float(x[k] - x[0])
+        if s > max_separation + 1e-12:
+            break
+        curves = [cross_correlation(h[:, i], h[:, i + k], dt, max_lag)[1] for i in range(len(x) - k) if abs(x[i + k] - x[i] - s) < 0.25 * spacing]
+        r = np.nanmean(curves, axis=0)
+        if not np.isfinite(r).any():
+            continue
+        j = int(np.nanargmax(r))
+        base = float(np.nanmedian(np.abs(r)))
+        rows.append((s, (j - max_lag) * dt, float(r[j]), base))
+    if not rows:
+        return {"celerity_ms": None, "peak_to_baseline": None, "r2": None, "separations_used": 0, "verdict": "no gauge pairs within the separation"}
+    ratio = [p / b if b > 0 else math.inf for _, _, p, b in rows]
+    used = [(s, tau) for (s, tau, p, b), q in zip(rows, ratio) if q >= CELERITY_MIN_PEAK_TO_BASELINE and tau != 0]
+    quality = float(np.median(ratio))
+    out = {"celerity_ms": None, "peak_to_baseline": quality, "r2": None, "separations_used": len(used)}
+    if len(used) < CELERITY_MIN_SEPARATIONS:
+        zero = sum(1 for (s, tau, p, b), q in zip(rows, ratio) if q >= CELERITY_MIN_PEAK_TO_BASELINE and tau == 0)
+        out["verdict"] = (
+            f"no travelling pattern: the correlation peaks at zero lag at {zero} of {len(rows)} separations" if zero
+            else f"no travelling pattern: no correlation peak stands {CELERITY_MIN_PEAK_TO_BASELINE:g}× above its baseline at {len(rows) - len(used)} of {len(rows)} separations"
+        )
+        return out
+    s, tau = np.array(used).T
+    c = float(np.sum(s * s) / np.sum(s * tau))
+    fit = s / c
+    r2 = float(1 - np.sum((tau - fit) ** 2) / np.sum((tau - tau.mean()) ** 2)) if np.ptp(tau) > 0 else 1.0
+    out["r2"] = r2
+    if r2 < CELERITY_MIN_R2:
+        out["verdict"] = f"no travelling pattern: the peak lags lie off one line (r² = {r2:.2f})"
+        return out
+    out["celerity_ms"] = c
+    out["verdict"] = "travelling"
+    return out
 
 
 def celerity(elevation: np.ndarray, x: np.ndarray, dt: float, max_separation: float | None = None, max_lag_s: float = 2.0) -> float:
-    """Speed of the surface patterns, m/s: for each gauge pair, the time lag of the peak of
-    R(τ) within |τ| ≤ max_lag_s (positive lags: downstream), then the least-squares line
-    lag = separation / c."""
-    h = fluctuations(elevation)
-    seps, lags = [], []
-    n = len(x)
-    for i in range(n):
-        for j in range(i + 1, n):
-            s = x[j] - x[i]
-            if s <= 0 or (max_separation is not None and s > max_separation):
-                continue
-            tau, r = cross_correlation(h[:, i], h[:, j], dt, max_lag=min(len(h) // 2, int(max_lag_s / dt)))
-            seps.append(s)
-            lags.append(tau[np.nanargmax(r)])
-    seps, lags = np.array(seps), np.array(lags)
-    if not len(seps) or not np.any(lags != 0):
-        return float("nan")
-    return float(np.sum(seps * seps) / np.sum(seps * lags))
+    """celerity_fit's speed, m/s, or NaN where there is no travelling pattern."""
+    fit = celerity_fit(elevation, x, dt, max_separation=0.06 if max_separation is None else max_separation, max_lag_s=max_lag_s)
+    return math.nan if fit["celerity_ms"] is None else fit["celerity_ms"]
 
 
 # exact solutions (physics.md section 4) ----------------------------------------------------

@@ -262,7 +262,7 @@ class Case:
         if v != "auto":
             return float(v)
         T = self.relaxation_time() if self["initial.velocity"] == "column" else None
-        return 3 * T if T is not None else 120.0
+        return 2.5 * T if T is not None else 120.0
 
     def gravity_vector(self) -> tuple[float, float]:
         """g (sin θ, −cos θ), tan θ = S₀ (exact tilt, not the small-slope g(S₀, −1))."""

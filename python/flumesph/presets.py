@@ -112,7 +112,7 @@ def condition(n: int) -> Preset:
         reference["surface_sigma"] = float(TABLE2[n]["measured_sigma_mm"]) * 1e-3
     return Preset(
         f"Laboratory condition {n} (Table 1): h_w = {h_w * 1e3:g} mm, S₀ = {r['bed_slope']}, U = {U:g} m/s; "
-        f"spheres D = 25 mm, h_d = {hd * 1e3:g} mm, mixing-length SPS, bed drag. Validated numerics at Δx 1.5 mm from the column profile, window T-3T (T = U/(2gS₀)).",
+        f"spheres D = 25 mm, h_d = {hd * 1e3:g} mm, mixing-length SPS, bed drag. Validated numerics at Δx 1.5 mm from the column profile, window T-2.5T (T = U/(2gS₀)).",
         {
             "name": f"condition-{n}",
             "domain": {"kind": "flume", "length": 0.2, "depth": round(depth, 9), "slope": float(r["bed_slope"])},
@@ -131,8 +131,10 @@ def condition(n: int) -> Preset:
         },
         {
             # From the column profile, the flow is within a few per cent of its steady state
-            # at once and relaxes on T = U/(2 g S₀): window T to 3T. c₀ = 15 m/s gave the
-            # U of c₀ = 60 within 0.05 % with these numerics (docs/performance.md).
+            # at once and relaxes on T = U/(2 g S₀): window T to 2.5T (condition 1's 9 s job
+            # over 0.8T-2.3T agreed with a 120 s run within 0.33 % in U, docs/validation.md).
+            # c₀ = 15 m/s gave the U of c₀ = 60 within 0.05 % with these numerics
+            # (docs/performance.md).
             "validated": {"fluid": {"sound_speed": 15.0}, "initial": {"velocity": "column"}, "time": {"t_end": "auto"}},
             "sphysics": {
                 "fluid": {"sound_speed": 60.0},

@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .analysis import fluctuations
+
 if TYPE_CHECKING:
     from .simulation import Simulation
 
@@ -80,7 +82,7 @@ class SurfaceGauges:
         e = self.array()
         if len(e) < 2:
             return {}
-        fluct = e - e.mean(axis=0)
+        fluct = fluctuations(e)
         return {
             "water_depth_divr_mm": float(1e3 * (e.mean() - self.case.datum)),
             "surface_sigma_mm": float(1e3 * fluct.std()),

@@ -1,4 +1,6 @@
 """flumesph.analysis against inputs with known answers."""
+import math
+
 import numpy as np
 import pytest
 
@@ -80,3 +82,56 @@ def test_profile_agreement_measures_what_it_names():
     assert all(v == 0 for v in same.values())
     with pytest.raises(ValueError, match="different y bins"):
         profile_agreement(ref, {**other, "y_m": y + 1e-4}, tau_b=1.5)
+
+
+def synthetic_gauges(rng, c=0.3, sigma_wave=1e-4, trend=0.0, noise=0.0, dt=0.02, duration=10.0, common=False):
+    """Gauges every 2.5 mm over 0.02-0.18 m (the paper's), sampled at 50 Hz: a broadband
+    pattern f(x − c t) of standard deviation sigma_wave (m), plus a linear rise of `trend`
+    m/s shared by all gauges (the layer expansion), plus white noise of σ `noise`. With
+    common=True every gauge sees the same f(−c t): a surface that rises and falls as one."""
+    t = np.arange(0, duration, dt)
+    x = np.arange(0.02, 0.18 + 1e-9, 0.0025)
+    s = np.linspace(-c * duration - 0.3, 0.5, 40001)
+    f = np.convolve(rng.normal(size=s.size), np.exp(-0.5 * (np.arange(-600, 601) * (s[1] - s[0]) / 0.008) ** 2), mode="same")
+    f *= sigma_wave / f.std()
+    xs = np.zeros_like(x) if common else x
+    e = 0.05 + np.interp(xs[None, :] - c * t[:, None], s, f) + trend * t[:, None] + noise * rng.normal(size=(len(t), len(x)))
+    return t, x, e, dt
+
+
+def test_sigma_and_pdf_leave_out_the_layer_expansion():
+    """A pattern of σ 0.1 mm plus white noise of 0.05 mm (total 0.112 mm), on a rise of
+    0.01 mm/s (0.1 mm over the 10 s, as the layer expansion of the issue): σ within 3 % of
+    0.112 mm. Without the detrending the rise alone adds its own 0.029 mm."""
+    t, x, e, dt = synthetic_gauges(np.random.default_rng(3), trend=1e-5, noise=5e-5)
+    s = an.surface_statistics(e)
+    assert s["sigma_m"] == pytest.approx(np.hypot(1e-4, 5e-5), rel=0.03)
+    naive = (e - e.mean(axis=0)).std()
+    assert naive > 1.02 * np.hypot(1e-4, 5e-5)  # the plain time mean keeps the rise
+    assert abs(s["gauss_mu_m"]) < 1e-6
+
+
+def test_celerity_of_a_travelling_pattern_with_trend_and_noise():
+    """c = 0.3 m/s under the same trend and noise: the fit finds it within 3 % with a peak
+    standing well above its baseline, on a straight line."""
+    t, x, e, dt = synthetic_gauges(np.random.default_rng(4), trend=1e-5, noise=5e-5)
+    fit = an.celerity_fit(e, x, dt)
+    assert fit["verdict"] == "travelling", fit
+    assert fit["celerity_ms"] == pytest.approx(0.3, rel=0.03)
+    assert fit["peak_to_baseline"] > 5 and fit["r2"] > 0.95
+
+
+def test_no_celerity_without_a_travelling_pattern():
+    """White noise on a trend (what the lattice and the expansion give without waves), and a
+    surface that rises and falls as one (zero-lag correlation at every separation): both are
+    reported as no travelling pattern, with no number."""
+    rng = np.random.default_rng(5)
+    t = np.arange(0, 10, 0.02)
+    x = np.arange(0.02, 0.18 + 1e-9, 0.0025)
+    noise = 0.05 + 1e-5 * t[:, None] + 5e-5 * rng.normal(size=(len(t), len(x)))
+    fit = an.celerity_fit(noise, x, 0.02)
+    assert fit["celerity_ms"] is None and fit["verdict"].startswith("no travelling pattern"), fit
+    assert math.isnan(an.celerity(noise, x, 0.02))
+    _, _, together, dt = synthetic_gauges(rng, common=True)
+    fit = an.celerity_fit(together, x, dt)
+    assert fit["celerity_ms"] is None and "zero lag" in fit["verdict"], fit

@@ -32,7 +32,7 @@ def test_condition_presets_follow_table1(n):
 @pytest.mark.parametrize("n", range(1, 9))
 def test_condition_presets_run_the_validated_recipe_by_default(n):
     """No --set: the numerics that reproduce the column model (docs/validation.md), at the
-    paper's Δx, from the column profile, over the window T … 3T of the relaxation time
+    paper's Δx, from the column profile, over the window T … 2.5T of the relaxation time
     T = U/(2 g S₀) with the column model's U."""
     c = Case.preset(f"condition-{n}")
     assert c["numerics.scheme"] == "validated"
@@ -42,7 +42,7 @@ def test_condition_presets_run_the_validated_recipe_by_default(n):
     assert c["initial.velocity"] == "column" and c["time.t_end"] == "auto"
     T = c.column().depth_averaged_velocity_ms / (2 * 9.81 * float(TABLE1[n]["bed_slope"]))
     assert c.relaxation_time() == pytest.approx(T, rel=1e-4)  # tan θ = S₀ in the case, g the same
-    assert (c.statistics_start, c.t_end) == (pytest.approx(T, rel=1e-4), pytest.approx(3 * T, rel=1e-4))
+    assert (c.statistics_start, c.t_end) == (pytest.approx(T, rel=1e-4), pytest.approx(2.5 * T, rel=1e-4))
     # the physics (bed, closure, reference data) is the same under either scheme
     paper = c.with_overrides({"numerics.scheme": "sphysics"})
     for key in ("domain.depth", "domain.slope", "bed.roughness_height", "bed.unit_width", "turbulence.model", "reference.mean_velocity"):
@@ -82,13 +82,13 @@ def test_column_start_needs_a_flume_with_forcing():
         Case.preset("condition-1").with_overrides({"initial.velocity": "column", "domain.slope": 0.0})
 
 
-def test_auto_window_after_a_column_start_is_one_to_three_relaxation_times():
+def test_auto_window_after_a_column_start_is_one_to_two_and_a_half_relaxation_times():
     c = Case.preset("condition-1").with_overrides({"numerics.scheme": "sphysics", "initial.velocity": "column", "time.t_end": "auto"})
     u = c.column().depth_averaged_velocity_ms
     assert u == solve_case(c).depth_averaged_velocity_ms  # the cached solution is the column model's
     T = u / (2 * 9.81 * 0.004)
     assert c.statistics_start == pytest.approx(T, rel=1e-6)
-    assert c.t_end == pytest.approx(3 * T, rel=1e-6)
+    assert c.t_end == pytest.approx(2.5 * T, rel=1e-6)
     short = c.with_overrides({"time.t_end": 2.0})
     assert short.statistics_start == 1.0  # never past half of a short run
     # without a column start, "auto" is the paper's 120 s

@@ -47,3 +47,21 @@ def test_probe_is_exact_for_a_linear_field_on_lattice_symmetric_points():
     q = sim.probe(np.full(y.size, 0.0105), y)
     assert np.allclose(q["u"], c * y, rtol=1e-12, atol=1e-15), q["u"] - c * y
     assert dx == 0.001
+
+
+@pytest.mark.parametrize("dx", [0.003, 0.002])
+def test_water_depth_reads_a_still_tank_without_bias(dx):
+    """A still, level flume 46 mm deep (46 mm is no multiple of either Δx, so the layout's
+    exact depth is in the test too), 0.1 s: summary water_depth_mm is the geometric surface,
+    within 0.1 Δx of the depth (measured −0.002 Δx at 3 mm, +0.0001 Δx at 2 mm). The paper's
+    ∇·r threshold 1.4, reported as water_depth_divr_mm, reads 0.75 Δx low on this lattice
+    (Wendland C2, h = 1.5 Δx) at both Δx: asserted 0.5-1.0 Δx low."""
+    case = Case({
+        "name": "still-flume", "domain": {"kind": "flume", "length": 0.06, "depth": 0.046, "slope": 0.0},
+        "fluid": {"sound_speed": 15.0}, "numerics": {"dx": dx, "threads": 1}, "initial": {"velocity": "rest"},
+        "time": {"t_end": 0.1}, "statistics": {"start": 0.0},
+    })
+    s = Simulation(case).run()
+    assert abs(s["water_depth_mm"] - 46.0) < 0.1 * dx * 1e3, s["water_depth_mm"]
+    low = (46.0 - s["water_depth_divr_mm"]) / (dx * 1e3)
+    assert 0.5 < low < 1.0, low

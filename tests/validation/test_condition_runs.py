@@ -151,7 +151,7 @@ def test_bed_drag_slows_the_flow():
 @pytest.mark.slow
 def test_condition_1_with_the_defaults_lands_on_its_column_model(tmp_path):
     """`flumesph run condition-1` with no --set (the job of `make run`: Δx = 1.5 mm, the
-    validated numerics, window T-3T, about 7 min on 2 cores). Measured in docs/validation.md
+    validated numerics, window T-2.5T, about 10 min on 2 cores). Measured in docs/validation.md
     ("The 8 conditions with the defaults"). Asserted: U within 3 % of the column model (the
     issue's target), its 95 % interval narrower than 1 % of U, and the modelled stress
     within 5 % RMS of the linear law."""
