@@ -39,6 +39,7 @@ def _meta(sim: "Simulation") -> dict:
         "timeseries": [list(r) for r in sim.timeseries.rows],
         "snapshots": [list(s) for s in sim._snapshots],
         "gauges_t": None if sim.gauges is None else sim.gauges.t,
+        "still_sigma": sim.still_sigma,
         "statistics": None if st is None else {"t": st.t, "u_da": st.u_da, "surface": st.surface, "samples": st.samples, "start": st.start},
     }
 
@@ -74,6 +75,7 @@ def _restore(sim: "Simulation", path: Path) -> None:
     sim.wall_time_s = meta["wall_time_s"]
     sim.timeseries.rows = [tuple(r) for r in meta["timeseries"]]
     sim._snapshots = [(float(t), str(n)) for t, n in meta["snapshots"]]
+    sim.still_sigma = meta.get("still_sigma")
     if sim.gauges is not None and gauges is not None:
         sim.gauges.t = [float(t) for t in meta["gauges_t"]]
         sim.gauges.elevation = list(gauges)

@@ -64,7 +64,7 @@ def _u_star(run: Run) -> float:
 
 
 def _surface(run: Run) -> float:
-    wd = run.summary.get("water_depth_particles_mm") or run.summary.get("water_depth_mm")
+    wd = run.summary.get("water_depth_mm")
     return (wd * 1e-3 + run.case.datum) if wd else run.case["domain.depth"]
 
 
@@ -192,7 +192,7 @@ def fig16(run, plt, path):
     sf = run.gauges()
     if sf is None:
         return None
-    h = an.fluctuations(sf.elevation.values)
+    h = an.fluctuations(sf.elevation.values)  # less each gauge's line in time
     t, x = sf.time.values, sf.x.values
     fig, ax = plt.subplots(figsize=(6, 4))
     m = ax.pcolormesh(x * 1e3, t, h * 1e3, shading="auto", cmap="RdBu_r")
@@ -202,10 +202,23 @@ def fig16(run, plt, path):
         ax.plot(x * 1e3, t[0] + (x - x[0]) / U, "k--", label=f"slope of U = {U:.3f} m/s")
         ax.set_ylim(t[0], t[-1])
         ax.legend(fontsize=8, loc="upper left")
-    dt = float(np.median(np.diff(t)))
-    c = an.celerity(sf.elevation.values, x, dt, max_separation=0.06)
-    ax.set(xlabel="x (mm)", ylabel="t (s)", title=f"Fig. 16: space-time surface (celerity {c:.3f} m/s)")
+    fit = celerity_of(run)
+    if fit["celerity_ms"] is not None:
+        label = f"celerity {fit['celerity_ms']:.3f} m/s (peak {fit['peak_to_baseline']:.1f}× baseline, r² {fit['r2']:.2f})"
+    else:
+        label = "no travelling pattern"
+    ax.set(xlabel="x (mm)", ylabel="t (s)", title=f"Fig. 16: space-time h' ({label})")
+    ax.title.set_fontsize(9)
     return _save(fig, path)
+
+
+def celerity_of(run) -> dict:
+    """analysis.celerity_fit on the run's gauges (separations up to 60 mm, as Fig. 17)."""
+    sf = run.gauges()
+    if sf is None:
+        return {"celerity_ms": None, "verdict": "no gauge samples"}
+    t = sf.time.values
+    return an.celerity_fit(sf.elevation.values, sf.x.values, float(np.median(np.diff(t))), max_separation=0.06)
 
 
 def fig17(run, plt, path):
@@ -213,7 +226,7 @@ def fig17(run, plt, path):
     U = run.summary.get("depth_averaged_velocity_ms")
     if sf is None or not U:
         return None
-    e, x = sf.elevation.values, sf.x.values
+    e, x = an.fluctuations(sf.elevation.values), sf.x.values
     dt = float(np.median(np.diff(sf.time.values)))
     fig, ax = plt.subplots(figsize=(6, 3.8))
     for sep in (0.0, 0.0075, 0.015, 0.03, 0.045, 0.06):
@@ -222,7 +235,7 @@ def fig17(run, plt, path):
             continue
         tau, r = an.cross_correlation(e[:, 0], e[:, j], dt, max_lag=min(len(e) // 2, int(1.0 / dt)))
         ax.plot(U * tau * 1e3, r, label=f"Δx = {sep * 1e3:g} mm")
-    ax.set(xlabel="spatial lag x_l = U τ (mm)", ylabel="R(τ)", title="Fig. 17: cross-correlation of surface gauges")
+    ax.set(xlabel="spatial lag x_l = U τ (mm)", ylabel="R(τ)", title="Fig. 17: cross-correlation of surface gauges (detrended)")
     ax.legend(fontsize=7)
     return _save(fig, path)
 
@@ -246,9 +259,14 @@ FIGURES = [
 
 ROWS = [
     ("depth_averaged_velocity_ms", "Depth-averaged velocity U", "m/s", "reference.mean_velocity", 1.0),
-    ("water_depth_mm", "Water depth h_w above the datum (∇·r gauges)", "mm", "reference.depth", 1e3),
-    ("water_depth_particles_mm", "Water depth h_w (highest particle + Δx/2)", "mm", "reference.depth", 1e3),
-    ("surface_sigma_mm", "σ of the surface fluctuation", "mm", "reference.surface_sigma", 1e3),
+    ("depth_averaged_velocity_ci95_ms", "± half-width of U's 95 % interval (autocorrelation-corrected)", "m/s", None, 1.0),
+    ("depth_averaged_velocity_drift_pct_per_s", "Drift of U over the window", "%/s", None, 1.0),
+    ("water_depth_mm", "Water depth h_w above the datum (geometric: highest particle + Δy/2)", "mm", "reference.depth", 1e3),
+    ("water_depth_ci95_mm", "± half-width of h_w's 95 % interval", "mm", None, 1.0),
+    ("water_depth_drift_pct_per_s", "Drift of h_w over the window", "%/s", None, 1.0),
+    ("water_depth_divr_mm", "Water depth h_w by the paper's ∇·r = 1.4 gauges (reads ≈ 0.75 Δx low)", "mm", "reference.depth", 1e3),
+    ("surface_sigma_mm", "σ of the surface fluctuation (detrended, ∇·r gauges)", "mm", "reference.surface_sigma", 1e3),
+    ("surface_sigma_still_tank_mm", "σ the same gauges read on still water at this Δx", "mm", None, 1.0),
     ("bed_shear_stress_pa", "Bed shear stress at the sphere tops (laminar + SPS)", "Pa", None, 1.0),
     ("fitted_ks_mm", "Fitted k_s (log law)", "mm", "reference.hydraulic_roughness", 1e3),
     ("velocity_msep_pct", "MSEP against the reference log law", "%", None, 1.0),
@@ -256,8 +274,80 @@ ROWS = [
 ]
 
 
+def _pm(value, ci, digits: int, unit: str) -> str:
+    if value is None:
+        return "–"
+    return f"{value:.{digits}f} ± {ci:.{digits}f} {unit}" if ci is not None else f"{value:.{digits}f} {unit} (no interval: window too short)"
+
+
+def headline(run: Run) -> list[str]:
+    """The report's first lines: U and the depth with their 95 % intervals and drifts, beside
+    Table 1 and the column model; the steady test; σ with its noise floor; the celerity."""
+    s, c = run.summary, run.case
+    lines = []
+    U = s.get("depth_averaged_velocity_ms")
+    if U is not None:
+        parts = [f"U = {_pm(U, s.get('depth_averaged_velocity_ci95_ms'), 4, 'm/s')} (95 % interval)"]
+        ref = c["reference.mean_velocity"]
+        if ref > 0:
+            parts.append(f"{100 * (U / ref - 1):+.1f} % from Table 1's {ref:g} m/s")
+        try:
+            col = c.column().depth_averaged_velocity_ms
+            parts.append(f"{100 * (U / col - 1):+.1f} % from the column model's {col:.4f} m/s")
+        except (ValueError, RuntimeError):
+            pass
+        drift = s.get("depth_averaged_velocity_drift_pct_per_s")
+        if drift is not None:
+            parts.append(f"drift {drift:+.3f} %/s over the window {s.get('statistics_start_s', 0):.2f}-{s['t_end_s']:.2f} s")
+        lines.append("; ".join(parts))
+    steady = s.get("window_steady")
+    if steady is not None:
+        lines.append(
+            f"Steady test of the window ({'passed' if steady else 'failed'}): every U sample within ±{100 * c['statistics.steady_tolerance']:g} % "
+            f"of the mean and the drift below {100 * c['statistics.drift_tolerance']:g} % over the window"
+        )
+    h = s.get("water_depth_mm")
+    if h is not None:
+        parts = [f"water depth h_w = {_pm(h, s.get('water_depth_ci95_mm'), 2, 'mm')} above the datum"]
+        ref = c["reference.depth"]
+        if ref > 0:
+            parts.append(f"{100 * (h / (1e3 * ref) - 1):+.1f} % from the measured {1e3 * ref:g} mm")
+        if s.get("water_depth_drift_pct_per_s") is not None:
+            parts.append(f"drift {s['water_depth_drift_pct_per_s']:+.3f} %/s")
+        lines.append("; ".join(parts))
+    sigma = s.get("surface_sigma_mm")
+    if sigma is not None:
+        text = f"surface σ = {sigma:.3f} mm"
+        still = s.get("surface_sigma_still_tank_mm")
+        if still is not None:
+            text += f" (still water at this Δx reads {still:.3f} mm: " + ("above that noise floor)" if s.get("surface_sigma_above_lattice_noise") else "at the level of the lattice noise, not a measurement of the flow)")
+        ref = c["reference.surface_sigma"]
+        if ref > 0:
+            text += f"; measured {1e3 * ref:g} mm (Table 2)"
+        lines.append(text)
+        fit = celerity_of(run)
+        if fit["celerity_ms"] is not None:
+            lines.append(f"surface patterns travel at {fit['celerity_ms']:.3f} m/s (correlation peak {fit['peak_to_baseline']:.1f}× its baseline, r² {fit['r2']:.2f} over {fit['separations_used']} separations)")
+        else:
+            lines.append(f"surface celerity: {fit['verdict']}")
+    return lines
+
+
+def _with_still_sigma(run: Run) -> None:
+    """Runs that finished before the still-tank floor was in the summary get it here."""
+    s = run.summary
+    if s.get("surface_sigma_mm") is not None and s.get("surface_sigma_still_tank_mm") is None and run.gauges() is not None:
+        from .surface import LATTICE_NOISE_FACTOR, still_tank_sigma
+
+        still = still_tank_sigma(run.case)
+        if still is not None:
+            s["surface_sigma_still_tank_mm"] = 1e3 * still
+            s["surface_sigma_above_lattice_noise"] = bool(s["surface_sigma_mm"] > LATTICE_NOISE_FACTOR * 1e3 * still)
+
+
 def write_report(directory: str | Path) -> Path:
     run = Run(Path(directory))
+    _with_still_sigma(run)
     out = run.dir / "report"
     out.mkdir(exist_ok=True)
     plt = _plt()
@@ -277,13 +367,14 @@ def write_report(directory: str | Path) -> Path:
         fmt = lambda z: "–" if z is None else (f"{z:.4g}" if isinstance(z, float) else str(z))  # noqa: E731
         rows.append(f"<tr><td>{html.escape(label)}</td><td>{unit}</td><td>{fmt(v)}</td><td>{fmt(ref)}</td><td>{err}</td></tr>")
     s = run.summary
-    info = f"{html.escape(run.case.name)}: {s['n_fluid']} fluid + {s['n_wall']} wall particles, Δx = {run.case['numerics.dx'] * 1e3:g} mm, t = 0-{s['t_end_s']:.3g} s, {s['steps']} steps, {s['wall_time_s']:.0f} s wall, status {s['status']}"
+    info = f"{html.escape(run.case.name)}: {s['n_fluid']} fluid + {s['n_wall']} wall particles, Δx = {run.case['numerics.dx'] * 1e3:g} mm, numerics.scheme = {run.case['numerics.scheme']}, t = 0-{s['t_end_s']:.3g} s, {s['steps']} steps, {s['wall_time_s']:.0f} s wall, status {s['status']}"
     imgs = "\n".join(f'<figure><img src="{m}" alt="{m}"><figcaption>{m}</figcaption></figure>' for m in made)
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>flumesph report: {html.escape(run.case.name)}</title>
 <style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px}}figure{{display:inline-block;margin:8px}}img{{max-width:520px}}</style>
 </head><body>
 <h1>flumesph report: {html.escape(run.case.name)}</h1>
+<ul class="headline">{''.join(f"<li>{html.escape(line)}</li>" for line in headline(run))}</ul>
 <p>{info}</p>
 <h2>Numbers</h2>
 <table><tr><th>quantity</th><th>unit</th><th>this run</th><th>measured (paper tables)</th><th>difference</th></tr>

@@ -119,6 +119,8 @@ class Simulation:
         self.status = "created"
         self.wall_time_s = 0.0
         self._snapshots: list[tuple[float, str]] = []
+        # σ the surface gauges read on still water at this Δx (m), set when a run completes
+        self.still_sigma: float | None = None
         self.statistics = FlumeStatistics(case) if case["domain.kind"] == "flume" else None
         self.gauges = SurfaceGauges(case) if self.statistics is not None and case["surface.gauges"] else None
         # output schedule: next simulated times of each output (saved in checkpoints)
@@ -325,6 +327,10 @@ class Simulation:
             if bar is not None:
                 bar.close()
         self.status = "completed"
+        if self.gauges is not None and len(self.gauges.t) >= 10 and self.still_sigma is None:
+            from .surface import still_tank_sigma
+
+            self.still_sigma = still_tank_sigma(self.case)
         if self._snapshots and self._snapshots[-1][0] != self.time:
             self._snapshot()
         self._finish()
@@ -417,7 +423,7 @@ class Simulation:
         if self.statistics is not None:
             out.update(self.statistics.summary())
             if self.gauges is not None and len(self.gauges.t) >= 2:
-                out.update(self.gauges.summary())
+                out.update(self.gauges.summary(self.still_sigma))
         else:
             start = self.case.statistics_start
             t = self.timeseries.column("time_s") if self.timeseries.rows else np.array([])

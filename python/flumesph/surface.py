@@ -78,13 +78,50 @@ class SurfaceGauges:
             },
         )
 
-    def summary(self) -> dict:
+    def summary(self, still_sigma: float | None = None) -> dict:
+        """The gauges' depth (∇·r threshold) and σ of h' (`analysis.fluctuations`); with
+        `still_sigma` (m, `still_tank_sigma`), also that noise floor and whether σ stands
+        above it (more than LATTICE_NOISE_FACTOR times)."""
         e = self.array()
         if len(e) < 2:
             return {}
-        fluct = fluctuations(e)
-        return {
+        sigma = float(fluctuations(e).std())
+        out = {
             "water_depth_divr_mm": float(1e3 * (e.mean() - self.case.datum)),
-            "surface_sigma_mm": float(1e3 * fluct.std()),
+            "surface_sigma_mm": 1e3 * sigma,
             "surface_samples": int(len(e)),
         }
+        if still_sigma is not None:
+            out["surface_sigma_still_tank_mm"] = 1e3 * still_sigma
+            out["surface_sigma_above_lattice_noise"] = bool(sigma > LATTICE_NOISE_FACTOR * still_sigma)
+        return out
+
+
+# σ of a flowing surface counts as measured only above this many times the still-tank σ at
+# the same Δx: below it, a fifth or more of its variance (1/3²) would be the gauges' own noise.
+LATTICE_NOISE_FACTOR = 3.0
+STILL_TANK_DURATION_S = 0.2
+
+
+def still_tank_sigma(case) -> float | None:
+    """σ (m) that these gauges read on still water: the case's flume at rest, level, without
+    bed drag or forcing, 0.06 m (at least 20 Δx) long, with the same Δx, depth and numerics,
+    sampled every 5 ms over STILL_TANK_DURATION_S. That is the floor set by the lattice and the
+    ∇·r search resolution (0.004-0.005 mm at Δx 1.5-3 mm). None for other domain kinds."""
+    from .simulation import Simulation
+
+    if case["domain.kind"] != "flume":
+        return None
+    dx = case["numerics.dx"]
+    length = max(0.06, 20 * dx)
+    still = case.with_overrides({
+        "domain.length": length, "domain.slope": 0.0, "initial.velocity": "rest", "bed.drag": False,
+        "body_force.x": 0.0, "body_force.y": 0.0, "time.t_end": STILL_TANK_DURATION_S, "statistics.start": 0.0,
+        "surface.x_start": "auto", "surface.x_end": "auto", "surface.spacing": min(case["surface.spacing"], length / 10),
+    })
+    sim = Simulation(still)
+    gauges = SurfaceGauges(still)
+    for t in np.arange(0.02, STILL_TANK_DURATION_S + 1e-9, 0.005):
+        sim.advance_to(float(t))
+        gauges.sample(sim)
+    return float(fluctuations(gauges.array()).std())

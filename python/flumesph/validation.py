@@ -66,13 +66,13 @@ def condition_row(run: str | Path) -> dict[str, Any]:
     u = s["depth_averaged_velocity_ms"]
     last = None
     ts = run / "timeseries.csv"
-    drift = None
+    drift = s.get("depth_averaged_velocity_drift_pct_per_s")
     if ts.exists():
         import pandas as pd
 
         df = pd.read_csv(ts)
         w = df[df["time_s"] >= s["statistics_start_s"]]
-        if len(w) > 2:
+        if len(w) > 2 and drift is None:
             slope = np.polyfit(w["time_s"], w["depth_averaged_velocity_ms"], 1)[0]
             drift = float(100 * slope / w["depth_averaged_velocity_ms"].mean())
         last = float(df["depth_averaged_velocity_ms"].iloc[-1])
@@ -87,12 +87,19 @@ def condition_row(run: str | Path) -> dict[str, Any]:
         "table1_u_ms": ref_u,
         "sph_u_ms": u,
         "sph_u_error_pct": 100 * (u / ref_u - 1) if u is not None else None,
+        "sph_u_ci_ms": s.get("depth_averaged_velocity_ci95_ms"),
+        "sph_u_vs_column_pct": 100 * (u / col.depth_averaged_velocity_ms - 1) if u is not None else None,
+        "window_steady": s.get("window_steady"),
         "u_drift_pct_per_s": drift,
         "u_last_ms": last,
         "column_u_ms": col.depth_averaged_velocity_ms,
         "column_u_error_pct": 100 * (col.depth_averaged_velocity_ms / ref_u - 1),
         "measured_depth_mm": 1e3 * case["reference.depth"] if case["reference.depth"] else None,
         "sph_depth_mm": s["water_depth_mm"],
+        "sph_depth_ci_mm": s.get("water_depth_ci95_mm"),
+        "sph_sigma_mm": s.get("surface_sigma_mm"),
+        "still_sigma_mm": s.get("surface_sigma_still_tank_mm"),
+        "measured_sigma_mm": 1e3 * case["reference.surface_sigma"] if case["reference.surface_sigma"] else None,
         "depth_error_pct": s.get("depth_error_pct"),
         "msep_pct": s["velocity_msep_pct"],
         "fitted_ks_mm": s["fitted_ks_mm"],
@@ -119,6 +126,27 @@ def markdown(rows: list[dict[str, Any]]) -> str:
             f"| {_f(r['sph_u_error_pct'], '+.1f')} | {_f(r['u_drift_pct_per_s'], '+.2f')} | {r['column_u_ms']:.3f} | {r['column_u_error_pct']:+.1f} "
             f"| {_f(r['measured_depth_mm'], '.1f')} | {_f(r['sph_depth_mm'], '.1f')} | {_f(r['depth_error_pct'], '+.1f')} | {_f(r['msep_pct'], '.2f')} "
             f"| {_f(r['fitted_ks_mm'], '.1f')} | {r['table1_ks_mm']:.0f} | {_f(r['tau_linear_rms_pct'], '.1f')} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def defaults_markdown(rows: list[dict[str, Any]]) -> str:
+    """The table of docs/validation.md "The 8 conditions with the defaults": U ± its 95 %
+    interval against Table 1 and the column model, h_w against Table 2 (or Table 1), MSEP,
+    fitted k_s, τ against the linear law, σ against Table 2 (and the still-water floor)."""
+    head = ("| case | window s | wall s | U SPH ± 95 %, m/s | vs Table 1 | vs column | drift %/s | steady | h_w SPH, mm | vs measured "
+            "| MSEP % | k_s fit (T1), mm | τ vs linear RMS % | σ SPH (still), mm | σ Table 2, mm |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        ci = f" ± {r['sph_u_ci_ms']:.4f}" if r.get("sph_u_ci_ms") is not None else ""
+        hci = f" ± {r['sph_depth_ci_mm']:.2f}" if r.get("sph_depth_ci_mm") is not None else ""
+        steady = {True: "yes", False: "no", None: "–"}[r.get("window_steady")]
+        lines.append(
+            f"| {r['case']} | {r['window_s'][0]:.2f}-{r['window_s'][1]:.2f} | {r['wall_time_s']:.0f} | {_f(r['sph_u_ms'], '.4f')}{ci} "
+            f"| {_f(r['sph_u_error_pct'], '+.1f')} % | {_f(r['sph_u_vs_column_pct'], '+.1f')} % | {_f(r['u_drift_pct_per_s'], '+.3f')} | {steady} "
+            f"| {_f(r['sph_depth_mm'], '.2f')}{hci} | {_f(r['depth_error_pct'], '+.1f')} % | {_f(r['msep_pct'], '.2f')} "
+            f"| {_f(r['fitted_ks_mm'], '.1f')} ({r['table1_ks_mm']:.0f}) | {_f(r['tau_linear_rms_pct'], '.1f')} "
+            f"| {_f(r['sph_sigma_mm'], '.3f')} ({_f(r['still_sigma_mm'], '.3f')}) | {_f(r['measured_sigma_mm'], '.2f')} |"
         )
     return "\n".join(lines) + "\n"
 

@@ -48,6 +48,8 @@ def test_run_with_overrides(tmp_path):
         (["run", "flume", "--set", "dx"], "KEY=VALUE"),
         (["run", "no-such-preset"], "unknown preset"),
         (["run", "missing.toml"], "cannot read case file"),
+        (["run", "condition-3", "--set", "numerics.scheme=paper"], 'numerics.scheme ("paper") is not allowed: must be one of "validated", "sphysics"'),
+        (["run", "condition-3", "--set", "time.t_end=soon"], 'time.t_end ("soon") is not allowed: must be a number in (0, 1e+06] or "auto"'),
     ],
 )
 def test_bad_input_is_one_line_and_status_2(args, fragment, tmp_path):
@@ -79,3 +81,23 @@ def test_bench_prints_json():
     assert "forces" in b["stages_s"]["1"]
     assert set(b["run_path_particle_steps_per_s"]) == {"1", "2"}
     assert all(v > 0 for v in b["run_path_particle_steps_per_s"].values())
+
+
+def test_a_condition_runs_the_validated_recipe_and_the_paper_is_one_switch_away(tmp_path):
+    """`flumesph run condition-3` with no --set writes the validated numerics into the run's
+    case.toml; `--set numerics.scheme=sphysics` the paper's (the same preset resolved under
+    the other scheme). A few steps each at Δx = 3 mm."""
+    import tomllib
+
+    cases = {}
+    for scheme in ("validated", "sphysics"):
+        out = tmp_path / scheme
+        extra = [] if scheme == "validated" else ["--set", "numerics.scheme=sphysics"]
+        r = run_cli("run", "condition-3", "--out", str(out), "--no-progress", "--set", "numerics.dx=0.003", "--set", "time.t_end=0.002", *extra)
+        assert r.returncode == 0, r.stderr
+        cases[scheme] = tomllib.loads((out / "case.toml").read_text())
+    v, p = cases["validated"], cases["sphysics"]
+    assert (v["numerics"]["scheme"], v["numerics"]["kernel"], v["numerics"]["integrator"], v["initial"]["velocity"]) == ("validated", "wendland-c2", "verlet", "column")
+    assert (p["numerics"]["scheme"], p["numerics"]["kernel"], p["numerics"]["integrator"], p["initial"]["velocity"]) == ("sphysics", "cubic-spline", "predictor-corrector", 0.26)
+    assert (v["fluid"]["sound_speed"], p["fluid"]["sound_speed"]) == (15.0, 60.0)
+    assert v["domain"] == p["domain"] and v["bed"] == p["bed"] and v["reference"] == p["reference"]

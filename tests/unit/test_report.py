@@ -68,6 +68,15 @@ def test_report_renders_every_figure(tiny_run):
         data = (tiny_run / "report" / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
     assert "Depth-averaged velocity" in page and "0.28" in page  # the measured U beside the run's
+    # the first lines: U with its interval and drift beside Table 1 and the column model, the
+    # steady test, the depth likewise, σ against its still-water floor, the celerity or why not
+    head = page[page.index('<ul class="headline">'):page.index("</ul>")]
+    u_line, steady, depth, sigma, celerity = re.findall(r"<li>(.*?)</li>", head)
+    assert re.search(r"U = 0\.\d{4} ± 0\.\d{4} m/s", u_line) and "Table 1" in u_line and "column model" in u_line and "drift" in u_line, u_line
+    assert steady.startswith("Steady test"), steady
+    assert re.search(r"h_w = \d+\.\d\d (± \d\.\d\d )?mm", depth) and "measured 39 mm" in depth, depth
+    assert "still water at this Δx reads" in sigma and "Table 2" in sigma, sigma
+    assert "travel" in celerity, celerity
 
 
 def test_report_of_a_non_run_directory_is_a_clear_error(tmp_path):

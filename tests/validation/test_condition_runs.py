@@ -35,6 +35,20 @@ def test_coarse_condition_1_holds_the_column_velocity():
     assert surface == pytest.approx(case["domain.depth"], abs=0.0015)  # the 46 mm laid out exactly
 
 
+def test_the_default_numerics_hold_the_column_velocity():
+    """`Case.preset("condition-1")` as it comes (the validated recipe) at Δx = 3 mm for STEPS
+    steps from its column start: like the paper's settings above, U within ±0.75 % of the
+    column model (measured: +0.08 %) and the surface within 0.05 Δx of the exact 46 mm laid
+    out (measured +0.003 mm: the rows do not move yet)."""
+    case = Case.preset("condition-1").with_overrides({"numerics.dx": 0.003, "numerics.threads": 1})
+    u_col = solve_case(case).depth_averaged_velocity_ms
+    sim = Simulation(case)
+    sim._solver.step(STEPS)
+    u1, surface = sim.statistics.measure(sim.particles())
+    assert abs(u1 / u_col - 1) < 0.0075, (u1, u_col)
+    assert abs(surface - case["domain.depth"]) < 0.05 * case["numerics.dx"], surface
+
+
 def lever_against_paper(levers, rel_u, abs_surface):
     """Coarse condition 1 with `levers` against the paper's settings on the same start, both
     STEPS steps: U within rel_u (relative) and the surface within abs_surface (m) of the
