@@ -18,15 +18,12 @@ $(STAMP): requirements-dev.txt
 build: setup
 	$(VENV)/bin/maturin develop --release -q
 
-# The main job: laboratory condition 1 at a coarse Δx = 3 mm (with the resolution-independent
-# drag, equal to the paper's at 1.5 mm), started from the 1D column profile, 4 s of flow
-# (about 5 min here, on the presets' mdbc bed), then its report.
+# The main job: laboratory condition 1 as it comes (the validated numerics at the paper's
+# Δx = 1.5 mm, from the column profile, statistics over T-2.5T = 3.8-9.6 s), then its report.
 run: build
-	$(VENV)/bin/flumesph run condition-1 --out runs/condition-1-quick --force --set numerics.dx=0.003 \
-		--set bed.drag_form=resolution-independent \
-		--set 'initial.velocity="column"' --set time.t_end=4.0 --set output.snapshot_interval=1.0
-	$(VENV)/bin/flumesph report runs/condition-1-quick
-	@echo "report: runs/condition-1-quick/report/index.html"
+	$(VENV)/bin/flumesph run condition-1 --out runs/condition-1 --force
+	$(VENV)/bin/flumesph report runs/condition-1
+	@echo "report: runs/condition-1/report/index.html"
 
 test: build test-rust test-python
 

@@ -12,7 +12,11 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 source reference-runs/numerics.sh
-FLUMESPH=${FLUMESPH:-.venv/bin/flumesph}
+# The queues run a frozen copy of the package (python/flumesph with its built extension,
+# copied at `start`), so edits made while they run cannot reach a run half-way (a module
+# imported late, at the first checkpoint, would otherwise be the edited one).
+FROZEN=runs/defaults/frozen
+FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
 QUEUE_A=(1 2 5 8)
@@ -26,9 +30,9 @@ one() {  # one N: run condition N to its end (resuming where a checkpoint exists
   fi
   local t0=$(date +%s)
   if [ -d "$dir/checkpoint" ]; then
-    "$FLUMESPH" run "$dir" --resume --set numerics.threads=1 --no-progress
+    $FLUMESPH run "$dir" --resume --set numerics.threads=1 --no-progress
   else
-    "$FLUMESPH" run condition-$n --out "$dir" --set numerics.threads=1 --no-progress
+    $FLUMESPH run condition-$n --out "$dir" --set numerics.threads=1 --no-progress
   fi
   echo "condition-$n: exit $? after $(( $(date +%s) - t0 )) s of wall time" >> "$RUNS/queue.log"
 }
@@ -50,7 +54,7 @@ keep() {  # copy what the table and the next session need
 
 case "${1:-status}" in
   start)
-    mkdir -p "$RUNS"
+    mkdir -p "$RUNS" && rm -rf "$FROZEN" && cp -r python "$FROZEN" && find "$FROZEN" -name __pycache__ -prune -exec rm -rf {} +
     nohup bash "$0" queue "${QUEUE_A[@]}" > "$RUNS/queue_a.log" 2>&1 &
     nohup bash "$0" queue "${QUEUE_B[@]}" > "$RUNS/queue_b.log" 2>&1 &
     echo "started; logs in $RUNS/queue_{a,b}.log" ;;

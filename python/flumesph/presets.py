@@ -86,12 +86,14 @@ TABLE1 = {int(r["condition"]): r for r in _read_table("table1_flow_conditions.cs
 TABLE2 = {int(r["condition"]): r for r in _read_table("table2_water_surface.csv")}
 
 SPHERE_DIAMETER = 0.025  # m
-# The drag normalisation b (bed.unit_width) for all eight conditions together: with the
-# paper's b = 1 m the 1D column model (same closure and drag as the SPH) gives U 10-28 %
-# above Table 1 for every condition (+28, +18, +26, +10, +24, +26, +22, +16 %); the
-# laboratory flume's width, 0.46 m, gives -6 … +8 % (mean +3 %). One global value, the
-# flume's own width, not a per-condition fit (docs/validation.md).
-UNIT_WIDTH = 0.46  # m
+# The drag normalisation b (bed.unit_width), one value for all eight conditions: the drag
+# sees only C_d/b, so this is the one global constant of the model. With the paper's b = 1 m
+# the 1D column model (same closure and drag as the SPH) gives U 10-28 % above Table 1 in
+# every condition; the laboratory flume's width, 0.46 m, gives −5.9 … +8.4 % (exact depths).
+# 0.43 m is the value that makes the worst of the eight column errors least: −7.1 … +7.1 %
+# (conditions 4 and 6), against a floor of 5.96 % that Table 1 itself sets (conditions 4 and
+# 5 differ in slope alone, so any such model has U₅/U₄ = √1.5). docs/validation.md.
+UNIT_WIDTH = 0.43  # m
 DATUM_BELOW_TOP = 0.004  # m: the measurement datum y₀ is 4 mm below the sphere tops
 
 

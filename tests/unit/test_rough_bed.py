@@ -57,7 +57,7 @@ def test_condition_8_relaxes_three_times_slower_than_condition_1():
 def test_the_sphysics_scheme_resolves_to_the_presets_before_the_scheme_existed():
     """tests/unit/data/sphysics_presets.json: every preset as it resolved before
     numerics.scheme existed (written by that build). With the scheme set to "sphysics" each
-    resolves to the same values, field for field."""
+    resolves to the same values, field for field, but for the global drag constant."""
     import json
     from pathlib import Path
 
@@ -68,6 +68,13 @@ def test_the_sphysics_scheme_resolves_to_the_presets_before_the_scheme_existed()
     for name, old in before.items():
         new = Case.preset(name).with_overrides({"numerics.scheme": "sphysics"}).to_dict()
         assert new["numerics"].pop("scheme") == "sphysics"
+        # fields added since hold their defaults, which change nothing of the run
+        assert new["statistics"].pop("drift_tolerance") == 0.005
+        # the one change made since on purpose: the global drag constant b, 0.46 → 0.43 m
+        # (presets.UNIT_WIDTH), the same under both schemes
+        if name.startswith("condition-"):
+            assert (old["bed"]["unit_width"], new["bed"]["unit_width"]) == (0.46, 0.43)
+            old["bed"]["unit_width"] = 0.43
         assert new == old, name
 
 def test_every_condition_field_can_be_overridden():
