@@ -156,8 +156,9 @@ BY_KEY: dict[str, Field] = {f.key: f for f in FIELDS}
 # What numerics.scheme = "validated" changes against the defaults above (which are SPHysics
 # 2D's), by domain kind; the presets add their own protocol on top (presets.py). The flume
 # values are the numerics that land on the column model in all 8 conditions
-# (docs/validation.md, "Particle order"); the tank's the density diffusion that holds still
-# water to 1.1 % of hydrostatic where the MLS filter scatters it by 9 %. The channel has no
+# (docs/validation.md, "Particle order"); the tank's the density diffusion that holds the
+# still-water particles' pressures to 1.4 % of ρ₀gH around hydrostatic, where they scatter by
+# 11.8 % without it (docs/validation.md, "Still water in a tank"). The channel has no
 # validated alternative yet.
 VALIDATED: dict[str, dict[str, Any]] = {
     "flume": {

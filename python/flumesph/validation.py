@@ -13,7 +13,8 @@ import numpy as np
 from . import analysis as an
 from .case import Case
 
-VELOCITY_TARGET_PCT = 5.0
+VELOCITY_TARGET_PCT = 7.0  # U against Table 1 (issue 24: the data's own floor is 5.96 %)
+COLUMN_TARGET_PCT = 3.0  # the SPH's U against its 1D column model
 DEPTH_TARGET_PCT = 5.0
 
 
@@ -245,7 +246,7 @@ def _exact_rows(quick: bool) -> list[dict[str, Any]]:
 def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progress: bool = True) -> list[dict[str, Any]]:
     """Runs the exact-solution checks and the 8 conditions (quick: Δx = 3 mm with the
     resolution-independent drag, from the column profile, 1 s: a smoke test of the pipeline,
-    not a steady result; full: the presets as they are, 120 s each), writes out/validation.csv
+    not a steady result; full: the presets as they are, the validated recipe at 1.5 mm, 10-28 s of flow each), writes out/validation.csv
     and out/validation.md, and returns the rows."""
     from .simulation import Simulation
 
@@ -261,14 +262,16 @@ def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progr
         s = Simulation(case, out=run_dir, force=True).run(progress=progress)
         ref_u = case["reference.mean_velocity"]
         u = s["depth_averaged_velocity_ms"]
-        rows.append({"check": f"{case.name}: depth-averaged velocity", "measured": ref_u, "simulated": u, "unit": "m/s", "target": "within 5 %",
+        rows.append({"check": f"{case.name}: depth-averaged velocity", "measured": ref_u, "simulated": u, "unit": "m/s", "target": f"within {VELOCITY_TARGET_PCT:g} %",
                      "pass": u is not None and abs(u / ref_u - 1) < VELOCITY_TARGET_PCT / 100, "error_pct": None if u is None else 100 * (u / ref_u - 1)})
         col = case.column().depth_averaged_velocity_ms
-        rows.append({"check": f"{case.name}: column-model velocity", "measured": ref_u, "simulated": col, "unit": "m/s", "target": "within 5 %",
+        rows.append({"check": f"{case.name}: SPH against its column model", "measured": col, "simulated": u, "unit": "m/s", "target": f"within {COLUMN_TARGET_PCT:g} %",
+                     "pass": u is not None and abs(u / col - 1) < COLUMN_TARGET_PCT / 100, "error_pct": None if u is None else 100 * (u / col - 1)})
+        rows.append({"check": f"{case.name}: column-model velocity", "measured": ref_u, "simulated": col, "unit": "m/s", "target": f"within {VELOCITY_TARGET_PCT:g} %",
                      "pass": abs(col / ref_u - 1) < VELOCITY_TARGET_PCT / 100, "error_pct": 100 * (col / ref_u - 1)})
         ref_h = case["reference.depth"]
         if ref_h and s.get("water_depth_mm") is not None:
-            rows.append({"check": f"{case.name}: water depth (∇·r gauges)", "measured": 1e3 * ref_h, "simulated": s["water_depth_mm"], "unit": "mm", "target": "within 5 %",
+            rows.append({"check": f"{case.name}: water depth (geometric surface)", "measured": 1e3 * ref_h, "simulated": s["water_depth_mm"], "unit": "mm", "target": "within 5 %",
                          "pass": abs(s["water_depth_mm"] / (1e3 * ref_h) - 1) < DEPTH_TARGET_PCT / 100, "error_pct": 100 * (s["water_depth_mm"] / (1e3 * ref_h) - 1)})
         if s.get("velocity_msep_pct") is not None:
             rows.append({"check": f"{case.name}: MSEP of the profile against the log law", "measured": "log law (Table 1 k_s, u*)", "simulated": s["velocity_msep_pct"], "unit": "%",
