@@ -21,7 +21,7 @@ class Preset:
 
 PRESETS: dict[str, Preset] = {
     "still-water": Preset(
-        "A tank of water at rest (0.1 m wide, 50 mm deep): hydrostatic pressure, no drift. Validated numerics: Fourtakas density diffusion in place of the MLS filter.",
+        "A tank of water at rest (0.1 m wide, 50 mm deep): hydrostatic pressure, no drift. Validated numerics: the Fourtakas density diffusion (SPHysics: none).",
         {
             "name": "still-water",
             "domain": {"kind": "tank", "length": 0.1, "height": 0.08, "fluid_blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.05]}]},

@@ -12,11 +12,16 @@ use crate::solver::Solver;
 use crate::state::ParticleKind;
 use crate::Real;
 
-/// Format 03 adds the shift velocities (numerics.shifting_continuity) after the 14 arrays of
-/// format 02; a format-02 checkpoint still reads, with zero shift velocities (it was
-/// written before the option existed, so the digest holds it off).
-const MAGIC: &[u8; 8] = b"FSPHCK03";
+/// Format 03 added the shift velocities (numerics.shifting_continuity) after the 14 arrays of
+/// format 02; format 04 adds the velocity gradient and ∇·r of the last force evaluation (5
+/// arrays), which the probe's shear stress and the snapshots' ∇·r read, so outputs taken
+/// right after a resume are those of the uninterrupted run. Older formats still read: with
+/// zero shift velocities (02), and with those two observables zero until the next step.
+const MAGIC: &[u8; 8] = b"FSPHCK04";
+const MAGIC_03: &[u8; 8] = b"FSPHCK03";
 const MAGIC_02: &[u8; 8] = b"FSPHCK02";
+/// The particle arrays of format 03, in `save_state`'s order.
+const STATE_ARRAYS: usize = 16;
 
 #[derive(Default)]
 struct Writer(Vec<u8>);
@@ -146,6 +151,12 @@ impl Solver {
         for a in [&p.x, &p.y, &p.u, &p.v, &p.rho, &p.p, &p.mass, &p.tau_xx, &p.tau_xy, &p.tau_yy, &p.nu_t, &p.u_prev, &p.v_prev, &p.rho_prev, &p.shift_u, &p.shift_v] {
             w.f64s(a);
         }
+        let rates = self.rates();
+        let rate = |f: &dyn Fn(&crate::forces::Rates) -> Real| -> Vec<Real> { (0..p.len()).map(|i| rates.get(i).map_or(0.0, f)).collect() };
+        for k in 0..4 {
+            w.f64s(&rate(&|r| r.grad[k]));
+        }
+        w.f64s(&rate(&|r| r.div_r));
         w.bytes(&p.kind.iter().map(|k| *k as u8).collect::<Vec<u8>>());
         w.u32s(&p.id);
         let (list, surface_bins, bin_width, motion_bounds) = self.internals();
@@ -172,7 +183,9 @@ impl Solver {
         let mut r = Reader { data: bytes, at: 0 };
         let magic = r.take(8).map_err(|_| corrupt("too short"))?;
         let n_arrays = if magic == MAGIC {
-            16
+            STATE_ARRAYS + 5
+        } else if magic == MAGIC_03 {
+            STATE_ARRAYS
         } else if magic == MAGIC_02 {
             14
         } else {
@@ -245,6 +258,7 @@ impl Solver {
         let t = &mut self.times;
         [t.neighbours, t.forces, t.turbulence, t.integrate, t.filter, t.checks] = times;
         let p = &mut self.particles;
+        let observables: Vec<Vec<Real>> = arrays.split_off(arrays.len().min(STATE_ARRAYS));
         let mut it = arrays.into_iter();
         for dst in [
             &mut p.x, &mut p.y, &mut p.u, &mut p.v, &mut p.rho, &mut p.p, &mut p.mass, &mut p.tau_xx, &mut p.tau_xy, &mut p.tau_yy, &mut p.nu_t,
@@ -255,6 +269,9 @@ impl Solver {
         p.kind = kind;
         p.id = id;
         self.restore_internals(radius, builds, x_built, y_built, chunks, surface_bins, bin_width, mb);
+        if let [g0, g1, g2, g3, div_r] = &observables[..] {
+            self.restore_observables([g0, g1, g2, g3], div_r);
+        }
         Ok(())
     }
 }

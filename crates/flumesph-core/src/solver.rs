@@ -805,6 +805,15 @@ impl Solver {
         self.rates.resize(self.particles.len(), Rates::default());
     }
 
+    /// The velocity gradient [∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y] and ∇·r of the last evaluation, as
+    /// a checkpoint saved them (the other rates are recomputed by the next step).
+    pub(crate) fn restore_observables(&mut self, grad: [&Vec<Real>; 4], div_r: &Vec<Real>) {
+        for (i, r) in self.rates.iter_mut().enumerate() {
+            r.grad = [grad[0][i], grad[1][i], grad[2][i], grad[3][i]];
+            r.div_r = div_r[i];
+        }
+    }
+
     pub(crate) fn periodic(&self) -> Periodic {
         self.periodic
     }

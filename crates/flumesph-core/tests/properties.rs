@@ -358,6 +358,15 @@ fn restored_checkpoint_case(integrator: IntegratorKind, shift_continuity: bool) 
     let mut b = Solver::from_geometry(other, &spec, 2, &init).unwrap();
     b.load_state(&bytes).unwrap();
     assert_eq!(b.save_state(), bytes, "save ∘ load is the identity");
+    // what the outputs read right after a resume is what the uninterrupted run reads: the
+    // probe's shear stress takes the last evaluation's velocity gradient, the particles' ∇·r
+    // its divergence (with them zero the resumed run's first stress profile differed)
+    let (xs, ys): (Vec<Real>, Vec<Real>) = (0..12).map(|k| (0.003 * k as Real + 0.001, 0.002 + 0.001 * k as Real)).unzip();
+    let (pa, pb) = (flumesph_core::probe::probe(&a, &xs, &ys), flumesph_core::probe::probe(&b, &xs, &ys));
+    assert_eq!(pa.tau_xy, pb.tau_xy);
+    assert!(pa.tau_xy.iter().any(|t| *t != 0.0));
+    let div = |s: &Solver| s.rates().iter().map(|r| r.div_r).collect::<Vec<Real>>();
+    assert_eq!(div(&a), div(&b));
     for _ in 0..30 {
         a.step().unwrap();
         b.step().unwrap();
