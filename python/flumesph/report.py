@@ -274,10 +274,13 @@ ROWS = [
 ]
 
 
-def _pm(value, ci, digits: int, unit: str) -> str:
-    if value is None:
-        return "–"
-    return f"{value:.{digits}f} ± {ci:.{digits}f} {unit}" if ci is not None else f"{value:.{digits}f} {unit} (no interval: window too short)"
+def _mean_line(label: str, value: float, ci: float | None, digits: int, unit: str, comparisons: list[tuple[float, str]], drift: float | None) -> str:
+    """"label = value ± ci unit; ±x % from each reference; drift": a headline line."""
+    text = f"{label} = {value:.{digits}f} ± {ci:.{digits}f} {unit} (95 % interval)" if ci is not None else f"{label} = {value:.{digits}f} {unit} (no interval: window too short)"
+    parts = [text] + [f"{100 * (value / ref - 1):+.1f} % from {what}" for ref, what in comparisons if ref > 0]
+    if drift is not None:
+        parts.append(f"drift {drift:+.3f} %/s")
+    return "; ".join(parts)
 
 
 def headline(run: Run) -> list[str]:
@@ -287,19 +290,14 @@ def headline(run: Run) -> list[str]:
     lines = []
     U = s.get("depth_averaged_velocity_ms")
     if U is not None:
-        parts = [f"U = {_pm(U, s.get('depth_averaged_velocity_ci95_ms'), 4, 'm/s')} (95 % interval)"]
-        ref = c["reference.mean_velocity"]
-        if ref > 0:
-            parts.append(f"{100 * (U / ref - 1):+.1f} % from Table 1's {ref:g} m/s")
+        refs = [(c["reference.mean_velocity"], f"Table 1's {c['reference.mean_velocity']:g} m/s")]
         try:
             col = c.column().depth_averaged_velocity_ms
-            parts.append(f"{100 * (U / col - 1):+.1f} % from the column model's {col:.4f} m/s")
+            refs.append((col, f"the column model's {col:.4f} m/s"))
         except (ValueError, RuntimeError):
             pass
-        drift = s.get("depth_averaged_velocity_drift_pct_per_s")
-        if drift is not None:
-            parts.append(f"drift {drift:+.3f} %/s over the window {s.get('statistics_start_s', 0):.2f}-{s['t_end_s']:.2f} s")
-        lines.append("; ".join(parts))
+        line = _mean_line("U", U, s.get("depth_averaged_velocity_ci95_ms"), 4, "m/s", refs, s.get("depth_averaged_velocity_drift_pct_per_s"))
+        lines.append(f"{line} over the window {s.get('statistics_start_s') or 0:.2f}-{s['t_end_s']:.2f} s")
     steady = s.get("window_steady")
     if steady is not None:
         lines.append(
@@ -308,13 +306,8 @@ def headline(run: Run) -> list[str]:
         )
     h = s.get("water_depth_mm")
     if h is not None:
-        parts = [f"water depth h_w = {_pm(h, s.get('water_depth_ci95_mm'), 2, 'mm')} above the datum"]
-        ref = c["reference.depth"]
-        if ref > 0:
-            parts.append(f"{100 * (h / (1e3 * ref) - 1):+.1f} % from the measured {1e3 * ref:g} mm")
-        if s.get("water_depth_drift_pct_per_s") is not None:
-            parts.append(f"drift {s['water_depth_drift_pct_per_s']:+.3f} %/s")
-        lines.append("; ".join(parts))
+        ref_h = 1e3 * c["reference.depth"]
+        lines.append(_mean_line("water depth h_w above the datum", h, s.get("water_depth_ci95_mm"), 2, "mm", [(ref_h, f"the measured {ref_h:g} mm")], s.get("water_depth_drift_pct_per_s")))
     sigma = s.get("surface_sigma_mm")
     if sigma is not None:
         text = f"surface σ = {sigma:.3f} mm"

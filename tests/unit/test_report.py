@@ -74,7 +74,7 @@ def test_report_renders_every_figure(tiny_run):
     u_line, steady, depth, sigma, celerity = re.findall(r"<li>(.*?)</li>", head)
     assert re.search(r"U = 0\.\d{4} ± 0\.\d{4} m/s", u_line) and "Table 1" in u_line and "column model" in u_line and "drift" in u_line, u_line
     assert steady.startswith("Steady test"), steady
-    assert re.search(r"h_w = \d+\.\d\d (± \d\.\d\d )?mm", depth) and "measured 39 mm" in depth, depth
+    assert re.search(r"h_w above the datum = \d+\.\d\d (± \d\.\d\d )?mm", depth) and "measured 39 mm" in depth, depth
     assert "still water at this Δx reads" in sigma and "Table 2" in sigma, sigma
     assert "travel" in celerity, celerity
 
