@@ -194,3 +194,24 @@ def test_progress_bar_shows_the_step_rate_once_separated():
     assert "t = 0.500/2.000 s" in text
     assert "<" in text and ", 10 steps, 5 steps/s]" in text
     assert ", ," not in text
+
+
+@pytest.mark.parametrize("dx", [0.0015, 0.002, 0.003])
+def test_the_laid_out_depth_is_the_case_depth_at_every_spacing(dx):
+    """Condition 1's 46 mm is no multiple of 1.5, 2 or 3 mm; the layout puts round(H/Δx) rows
+    H/round(H/Δx) apart: the top row's half cell ends on the surface within 1 % of Δx, the
+    particles' volumes m/ρ fill L × H exactly, and each particle's mass is ρΔxΔy with ρ the
+    Tait density of the hydrostatic pressure at its height, so the start is hydrostatic."""
+    case = Case.preset("condition-1").with_overrides({"numerics.dx": dx})
+    p = Simulation(case).particles()
+    fluid = ~p["is_wall"].astype(bool)
+    H, L = case["domain.depth"], round(case["domain.length"] / dx) * dx
+    dy = case.row_spacing
+    assert abs(p["y"][fluid].max() + dy / 2 - H) < 0.01 * dx
+    assert np.sum(p["mass"][fluid] / p["rho"][fluid]) == pytest.approx(L * H, rel=1e-12)
+    assert np.sum(p["mass"][fluid]) == pytest.approx(np.sum(p["rho"][fluid]) * dx * dy, rel=1e-12)
+    # hydrostatic start: the density of each row follows the EOS at ρ₀ g cosθ (H − y)
+    rho0, c0 = case["fluid.density"], case["fluid.sound_speed"]
+    y = p["y"][fluid]
+    expected = rho0 * (1 + 7 * rho0 * 9.81 * np.cos(np.arctan(case["domain.slope"])) * (H - y) / (rho0 * c0**2)) ** (1 / 7)
+    assert np.allclose(p["rho"][fluid], expected, rtol=1e-12)
