@@ -50,7 +50,7 @@ PRESETS: dict[str, Preset] = {
         },
     ),
     "incline": Preset(
-        "Laminar free-surface flow down a periodic incline (20 mm deep, S₀ = 0.02, ν = 5e-3 m²/s): u(y) = (g sinθ/ν)(Hy − y²/2). Verifies SPHysics' laminar viscosity: SPHysics numerics (the validated flume numerics miss this profile by 7 %, docs/validation.md).",
+        "Laminar free-surface flow down a periodic incline (20 mm deep, S₀ = 0.02, ν = 5e-3 m²/s): u(y) = (g sinθ/ν)(Hy − y²/2). Verifies SPHysics' laminar viscosity: SPHysics numerics (the validated flume numerics' wall offset moves this laminar profile's no-slip plane: 7 % error, docs/validation.md).",
         {
             "name": "incline",
             "domain": {"kind": "flume", "length": 0.02, "depth": 0.02, "slope": 0.02},
