@@ -82,6 +82,13 @@ def fig07(run, plt, path):
     ref = run.case["reference.mean_velocity"]
     if ref > 0:
         ax.axhline(ref, color="C3", ls="--", label="measured U (Table 1)")
+    try:
+        ax.axhline(run.case.column().depth_averaged_velocity_ms, color="C1", ls=":", label="1D column model")
+    except (ValueError, RuntimeError):
+        pass
+    U, ci = s.get("depth_averaged_velocity_ms"), s.get("depth_averaged_velocity_ci95_ms")
+    if U is not None and ci is not None and s.get("statistics_start_s") is not None:
+        ax.fill_between([s["statistics_start_s"], s["t_end_s"]], U - ci, U + ci, color="C0", alpha=0.3, label=f"window mean ± 95 % ({U:.4f} ± {ci:.4f} m/s)")
     ax.set(xlabel="t (s)", ylabel="U (m/s)", title="Fig. 7: depth-averaged velocity")
     ax.legend(fontsize=8)
     return _save(fig, path)
