@@ -20,11 +20,11 @@ FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
 QUEUE_A=(1 2 5 8)
-QUEUE_B=(3 6 4 7)
+QUEUE_B=(3 4 6 7)
 
 one() {  # one N: run condition N to its end (resuming where a checkpoint exists)
   local n=$1 dir=$RUNS/condition-$1
-  finished "$dir" && return 0
+  finished "$dir" || finished "$KEEP/condition-$n" && return 0
   if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/condition-$n/checkpoint" ]; then
     mkdir -p "$dir" && cp -r "$KEEP/condition-$n/." "$dir/"
   fi
