@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The 8 laboratory conditions with the defaults (`flumesph run condition-N`, no --set), the
 # table of docs/validation.md "The 8 conditions with the defaults". Two queues of one thread
-# each (same bits as any thread count), so the two cores hold both.
+# each (same bits as any thread count), so the two cores hold both; then conditions 1 and 8
+# run on to 60 s of flow, for the protocol check of examples/compare_runs.py.
 #   reference-runs/defaults.sh start    start (or continue) both queues in the background
 #   reference-runs/defaults.sh stop     SIGTERM the runs (each writes a checkpoint) and copy
 #                                       each run's small outputs and newest checkpoint into
@@ -19,22 +20,23 @@ FROZEN=runs/defaults/frozen
 FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
-QUEUE_A=(1 2 5 8)
-QUEUE_B=(3 4 6 7)
+QUEUE_A=(1 2 5 8 1-60s)
+QUEUE_B=(3 4 6 7 8-60s)
 
-one() {  # one N: run condition N to its end (resuming where a checkpoint exists)
-  local n=$1 dir=$RUNS/condition-$1
-  finished "$dir" || finished "$KEEP/condition-$n" && return 0
-  if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/condition-$n/checkpoint" ]; then
-    mkdir -p "$dir" && cp -r "$KEEP/condition-$n/." "$dir/"
+one() {  # one N | one N-60s: condition N to its end, or to 60 s of flow (resuming where a checkpoint exists)
+  local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=1)
+  [[ $1 == *-60s ]] && sets+=(--set time.t_end=60)
+  finished "$dir" || finished "$KEEP/$name" && return 0
+  if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/$name/checkpoint" ]; then
+    mkdir -p "$dir" && cp -r "$KEEP/$name/." "$dir/"
   fi
   local t0=$(date +%s)
   if [ -d "$dir/checkpoint" ]; then
-    $FLUMESPH run "$dir" --resume --set numerics.threads=1 --no-progress
+    $FLUMESPH run "$dir" --resume "${sets[@]}" --no-progress
   else
-    $FLUMESPH run condition-$n --out "$dir" --set numerics.threads=1 --no-progress
+    $FLUMESPH run condition-$n --out "$dir" "${sets[@]}" --no-progress
   fi
-  echo "condition-$n: exit $? after $(( $(date +%s) - t0 )) s of wall time" >> "$RUNS/queue.log"
+  echo "$name: exit $? after $(( $(date +%s) - t0 )) s of wall time" >> "$RUNS/queue.log"
 }
 
 queue() { for n in "$@"; do one "$n" || return; done; }

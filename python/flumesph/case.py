@@ -9,6 +9,7 @@ from __future__ import annotations
 import copy
 import difflib
 import math
+import reprlib
 import tomllib
 from pathlib import Path
 from typing import Any, Mapping
@@ -19,15 +20,43 @@ from .errors import CaseError
 from .schema import BY_KEY, FIELDS, SECTIONS, VALIDATED, Field
 
 
+# A case file is a few kB; a larger one is refused before it is parsed.
+MAX_CASE_BYTES = 1 << 20
+_UTF16_32_BOMS = {b"\xff\xfe\x00\x00": "UTF-32", b"\x00\x00\xfe\xff": "UTF-32", b"\xff\xfe": "UTF-16", b"\xfe\xff": "UTF-16"}
+
+
 def _flatten(data: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     flat: dict[str, Any] = {}
     for k, v in data.items():
         key = f"{prefix}{k}"
-        if isinstance(v, Mapping) and key in SECTIONS:
+        if key in SECTIONS:
+            if not isinstance(v, Mapping):
+                fields = [f.key for f in FIELDS if f.key.startswith(key + ".")][:2]
+                example = ", ".join(f.rsplit(".", 1)[1] for f in fields)
+                raise CaseError(f"{key} ({_fmt(v)}) is a section, not a value: must be a table [{key}] of fields such as {example}")
             flat.update(_flatten(v, key + "."))
         else:
             flat[key] = v
     return flat
+
+
+def decode_case_bytes(raw: bytes, source: str) -> str:
+    """The text of a case file: UTF-8 (a UTF-8 byte-order mark is dropped); anything else
+    is a CaseError that says what the bytes are."""
+    if len(raw) > MAX_CASE_BYTES:
+        raise CaseError(f"{source}: {len(raw)} bytes is too large for a case file (at most {MAX_CASE_BYTES} bytes)")
+    for bom, name in _UTF16_32_BOMS.items():
+        if raw.startswith(bom):
+            raise CaseError(f"{source}: is {name} text (it starts with a {name} byte-order mark); save the case file as UTF-8")
+    if raw.startswith(b"\xef\xbb\xbf"):
+        raw = raw[3:]
+    nul = raw.find(b"\x00")
+    if nul >= 0:
+        raise CaseError(f"{source}: holds a NUL byte (byte {nul}), so it is a binary file, not a TOML case file")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise CaseError(f"{source}: is not UTF-8 text (byte {e.start} is 0x{raw[e.start]:02x}); a TOML case file must be UTF-8") from None
 
 
 def _nest(flat: Mapping[str, Any]) -> dict[str, Any]:
@@ -49,16 +78,34 @@ def _suggest(key: str) -> str:
         leaves = {f.key.rsplit(".", 1)[-1]: f.key for f in FIELDS}
         hit = difflib.get_close_matches(leaf, list(leaves), n=1, cutoff=0.6)
         close = [leaves[hit[0]]] if hit else []
-    return f'; did you mean "{close[0]}"?' if close else ""
+    return f'; did you mean "{close[0]}"?' if close and close[0] != key else ""
+
+
+_short = reprlib.Repr()
+_short.maxlevel, _short.maxlist, _short.maxdict, _short.maxstring, _short.maxother, _short.maxlong = 3, 4, 4, 40, 40, 40
 
 
 def _fmt(value: Any, unit: str = "") -> str:
-    text = f'"{value}"' if isinstance(value, str) else repr(value)
-    return f"{text} {unit}".strip() if unit and unit != "-" and not isinstance(value, str) else text
+    """A value as an error message shows it: strings in quotes, numbers with their unit,
+    long or deeply nested values cut short."""
+    if isinstance(value, str):
+        return f'"{value}"' if len(value) <= 40 else f'"{value[:37]}..."'
+    text = _short.repr(value)
+    return f"{text} {unit}" if unit and unit != "-" and _is_number(value) else text
 
 
 def _is_number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _is_finite(v: Any) -> bool:
+    """A number that is finite as a float (an integer beyond 1.8e308 is not)."""
+    if not _is_number(v):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:
+        return False
 
 
 def _check_field(f: Field, value: Any) -> Any:
@@ -66,6 +113,8 @@ def _check_field(f: Field, value: Any) -> Any:
     def bad(why: str | None = None) -> CaseError:
         return CaseError(f"{f.key} ({_fmt(value, f.unit)}) {why or 'is not allowed'}: must be {f.allowed()}")
 
+    if isinstance(value, Mapping) and f.kind != "blocks":
+        raise bad("is a table, not a value")
     if f.kind == "str":
         if not isinstance(value, str):
             raise bad("is not a string")
@@ -85,21 +134,21 @@ def _check_field(f: Field, value: Any) -> Any:
     if f.kind in ("float", "int", "float-or-choice"):
         if not _is_number(value):
             raise bad("is not a number")
+        if not _is_finite(value):
+            raise bad("is not finite")
         if f.kind == "int":
             if isinstance(value, float) and not value.is_integer():
                 raise bad("is not an integer")
             value = int(value)
         else:
             value = float(value)
-        if not math.isfinite(value):
-            raise bad("is not finite")
         if f.low is not None and (value < f.low or (f.low_open and value == f.low)):
             raise bad("is out of range")
         if f.high is not None and (value > f.high or (f.high_open and value == f.high)):
             raise bad("is out of range")
         return value
     if f.kind == "floats":
-        if not isinstance(value, list) or not all(_is_number(v) and math.isfinite(v) for v in value):
+        if not isinstance(value, list) or not all(_is_finite(v) for v in value):
             raise bad("is not a list of finite numbers")
         return [float(v) for v in value]
     if f.kind == "blocks":
@@ -108,10 +157,10 @@ def _check_field(f: Field, value: Any) -> Any:
         blocks = []
         for i, b in enumerate(value):
             ok = isinstance(b, Mapping) and set(b) == {"x", "y"} and all(
-                isinstance(b[c], list) and len(b[c]) == 2 and all(_is_number(t) and math.isfinite(t) for t in b[c]) for c in ("x", "y")
+                isinstance(b[c], list) and len(b[c]) == 2 and all(_is_finite(t) for t in b[c]) for c in ("x", "y")
             )
             if not ok:
-                raise CaseError(f"{f.key}[{i}] ({b!r}) must be {{ x = [x0, x1], y = [y0, y1] }} in m")
+                raise CaseError(f"{f.key}[{i}] ({_fmt(b)}) must be {{ x = [x0, x1], y = [y0, y1] }} in m")
             x0, x1 = (float(t) for t in b["x"])
             y0, y1 = (float(t) for t in b["y"])
             if not (x1 > x0 and y1 > y0):
@@ -129,6 +178,8 @@ class Case:
         built-in case they sit on. Each field resolves to the first of: `data`; the preset's
         values for the scheme; the preset's common values; the scheme's defaults for the
         domain kind (schema.VALIDATED); the schema default."""
+        if data is not None and not isinstance(data, Mapping):
+            raise CaseError(f"a case ({_fmt(data)}) must be a table of sections and fields, such as {{'domain': {{'depth': 0.046}}}}")
         given = _flatten(data or {})
         unknown = [k for k in given if k not in BY_KEY]
         if unknown:
@@ -169,17 +220,22 @@ class Case:
     def from_toml(cls, path: str | Path) -> "Case":
         path = Path(path)
         try:
-            text = path.read_text()
+            with open(path, "rb") as f:
+                raw = f.read(MAX_CASE_BYTES + 1)
         except OSError as e:
             raise CaseError(f"cannot read case file {path}: {e.strerror}") from None
-        return cls.from_toml_string(text, source=str(path))
+        return cls.from_toml_string(decode_case_bytes(raw, str(path)), source=str(path))
 
     @classmethod
     def from_toml_string(cls, text: str, source: str = "<string>") -> "Case":
+        if len(text) > MAX_CASE_BYTES:
+            raise CaseError(f"{source}: {len(text)} characters is too large for a case file (at most {MAX_CASE_BYTES})")
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as e:
             raise CaseError(f"{source}: malformed TOML: {e}") from None
+        except RecursionError:
+            raise CaseError(f"{source}: arrays or tables nested too deeply for a case file") from None
         return cls(data)
 
     @classmethod
@@ -210,7 +266,7 @@ class Case:
         paper's condition 3."""
         given = dict(self._given)
         for k, v in overrides.items():
-            if k not in BY_KEY:
+            if k not in BY_KEY and k not in SECTIONS:
                 raise CaseError(f'unknown case key "{k}"{_suggest(k)}')
             given[k] = v
         return Case(given, preset=self._preset)

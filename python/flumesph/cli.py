@@ -31,7 +31,7 @@ def parse_value(text: str) -> Any:
     """A --set value: a TOML literal (number, bool, string, array, inline table), else a bare string."""
     try:
         return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
+    except (tomllib.TOMLDecodeError, RecursionError):
         return text
 
 
@@ -142,6 +142,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         out = Path(args.out) if args.out else Path("runs") / case.name
         sim = Simulation(case, out=out, force=args.force)
         print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {case.t_end:g} s -> {out}", file=sys.stderr)
+    from .resources import estimate, long_run_warning
+
+    long_run = long_run_warning(case, estimate(case), from_time=sim.time)
+    if long_run:
+        print(f"warning: {long_run}", file=sys.stderr)
 
     def on_term(signum, frame):  # SIGTERM stops like Ctrl-C
         raise KeyboardInterrupt

@@ -173,3 +173,85 @@ def read_vtp(path: Path) -> dict[str, Any]:
     t = re.search(r'Name="TimeValue" NumberOfTuples="1" format="ascii">([^<]*)</DataArray>', text)
     out["time"] = float(t.group(1)) if t else float("nan")
     return out
+
+
+class RunLock:
+    """One run per directory: an advisory lock (flock) on DIR/.flumesph.lock, held while a
+    run writes DIR. The kernel drops it when the holding process ends, however it ends, so
+    a lock file left behind by a killed run blocks nothing; the file names its last holder
+    for the message a second run gets. The lock keeps other processes out; Simulations of
+    one process share it (an API user may load a checkpoint of a run it holds)."""
+
+    NAME = ".flumesph.lock"
+    _shared: dict[str, list] = {}  # resolved directory -> [open lock file, holders in this process]
+
+    def __init__(self, directory: Path):
+        self.directory = Path(directory)
+        self._key: str | None = None
+
+    @property
+    def held(self) -> bool:
+        return self._key is not None
+
+    def acquire(self) -> "RunLock":
+        import fcntl
+        import socket
+        import sys
+        import time
+
+        if self._key is not None:
+            return self
+        key = str(self.directory.resolve())
+        if key in self._shared:
+            self._shared[key][1] += 1
+            self._key = key
+            return self
+        path = self.directory / self.NAME
+        try:
+            f = open(path, "a+")
+        except OSError as e:
+            raise OutputError(f"cannot lock run directory {self.directory}: {e.strerror or e}") from None
+        try:
+            fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            f.seek(0)
+            holder = f.read().strip() or "a process that has not yet written its name"
+            f.close()
+            raise OutputError(
+                f"run directory {self.directory} is in use by another run ({holder}); "
+                "wait for it to end or stop it, or choose another --out"
+            ) from None
+        f.seek(0)
+        f.truncate()
+        started = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime())
+        f.write(f"pid {os.getpid()} on {socket.gethostname()} since {started}: {' '.join(sys.argv)[:200]}\n")
+        f.flush()
+        self._shared[key] = [f, 1]
+        self._key = key
+        return self
+
+    def release(self) -> None:
+        if self._key is None:
+            return
+        entry = self._shared[self._key]
+        entry[1] -= 1
+        if entry[1] == 0:
+            entry[0].close()  # closing the only descriptor drops the flock
+            del self._shared[self._key]
+        self._key = None
+
+
+def prepare_run_directory(out: Path) -> None:
+    """Creates `out` (and its parents) as a directory, or says plainly why it cannot be one."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"--out {out} is an existing file, not a directory; choose a directory for the run")
+    for parent in out.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise OutputError(f"--out {out} lies under {parent}, which is a file, not a directory")
+            break
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"cannot create run directory {out}: {e.strerror or e}") from None

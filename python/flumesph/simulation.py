@@ -19,7 +19,7 @@ from .case import Case
 from .errors import CheckpointError, InstabilityError, OutputError
 from .statistics import FlumeStatistics
 from .surface import SurfaceGauges
-from .output import TimeSeries, profiles_csv, write_netcdf_atomic, pvd_text, vtp_bytes, write_atomic, write_json
+from .output import RunLock, TimeSeries, prepare_run_directory, profiles_csv, write_netcdf_atomic, pvd_text, vtp_bytes, write_atomic, write_json
 
 
 
@@ -111,8 +111,11 @@ class Simulation:
     """One run of a case. `out` (optional) is the run directory; an existing non-empty
     directory is refused unless `force=True`."""
 
-    def __init__(self, case: Case, out: str | Path | None = None, *, force: bool = False, _resume: bool = False):
+    def __init__(self, case: Case, out: str | Path | None = None, *, force: bool = False, _resume: bool = False, _lock: RunLock | None = None):
+        from .resources import check_fits
+
         self.case = case
+        self.estimate = check_fits(case)
         self._solver = _core.Solver(json.dumps(core_config(case)), json.dumps(core_geometry(case)), case["numerics.wall_layers"], json.dumps(core_initial(case)))
         self.out = Path(out) if out is not None else None
         self.timeseries = TimeSeries()
@@ -131,8 +134,22 @@ class Simulation:
             "surf": self.statistics.start if self.gauges is not None else math.inf,
         }
         self._last_checkpoint = _time.perf_counter()
+        self._lock = _lock
         if self.out is not None and not _resume:
             self._prepare_out(force)
+
+    # run directory lock -------------------------------------------------------------------
+    def close(self) -> None:
+        """Lets go of the run directory (its lock is held from construction until `run()`
+        returns, and again while `run()` runs), so another Simulation may load it."""
+        if self._lock is not None:
+            self._lock.release()
+
+    def __enter__(self) -> "Simulation":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     # checkpoints ------------------------------------------------------------------------
     CHECKPOINT_KEEP = 2
@@ -159,30 +176,39 @@ class Simulation:
         directory = Path(directory)
         if not (directory / "case.toml").exists():
             raise CheckpointError(f"{directory} is not a run directory (no case.toml)")
-        case = Case.from_toml(directory / "case.toml")
-        # temporary files of writes cut short by a kill (the real files are complete or absent)
-        for stale in [*directory.glob(".*.tmp"), *directory.glob("snapshots/.*.tmp")]:
-            stale.unlink(missing_ok=True)
-        sim = cls(case, out=directory, _resume=True)
-        read_latest(sim, directory / "checkpoint")
+        lock = RunLock(directory).acquire()
+        try:
+            case = Case.from_toml(directory / "case.toml")
+            # temporary files of writes cut short by a kill (the real files are complete or absent)
+            for stale in [*directory.glob(".*.tmp"), *directory.glob("snapshots/.*.tmp")]:
+                stale.unlink(missing_ok=True)
+            sim = cls(case, out=directory, _resume=True, _lock=lock)
+            read_latest(sim, directory / "checkpoint")
+        except BaseException:
+            lock.release()
+            raise
         return sim
 
     # run directory --------------------------------------------------------------------
     def _prepare_out(self, force: bool) -> None:
         out = self.out
         assert out is not None
-        if out.exists() and (not out.is_dir() or any(out.iterdir())):
-            if not force:
-                raise OutputError(f"run directory {out} already exists and is not empty; pass --force (force=True) to overwrite it, or choose another --out")
-            if out.is_dir():
-                shutil.rmtree(out)
-            else:
-                out.unlink()
+        prepare_run_directory(out)
+        self._lock = RunLock(out).acquire()
         try:
-            (out / "snapshots").mkdir(parents=True, exist_ok=True)
+            entries = [e for e in out.iterdir() if e.name != RunLock.NAME]
+            if entries:
+                if not force:
+                    raise OutputError(f"run directory {out} already exists and is not empty; pass --force (force=True) to overwrite it, or choose another --out")
+                for e in entries:
+                    shutil.rmtree(e) if e.is_dir() and not e.is_symlink() else e.unlink()
+            (out / "snapshots").mkdir(exist_ok=True)
+            write_atomic(out / "case.toml", self.case.to_toml())
         except OSError as e:
-            raise OutputError(f"cannot create run directory {out}: {e.strerror}") from None
-        write_atomic(out / "case.toml", self.case.to_toml())
+            self._lock.release()
+            if isinstance(e, OutputError):
+                raise
+            raise OutputError(f"cannot prepare run directory {out}: {e.strerror or e}") from None
 
     # state ------------------------------------------------------------------------------
     @property
@@ -274,9 +300,12 @@ class Simulation:
         ck_dt = self.case["output.checkpoint_interval"]
         surf_dt = self.case["surface.interval"]
         nxt = self._next
+        if self.out is not None:
+            self._lock = (self._lock or RunLock(self.out)).acquire()
         bar = _progress_bar(t_end, self.time) if progress else None
         last_flush = _time.perf_counter()
         self.status = "running"
+        reached_end = False
         try:
             with self._stop_safely():
                 while True:
@@ -312,6 +341,7 @@ class Simulation:
                     if self.out is not None and _time.perf_counter() - last_flush > 10.0:
                         self._write_tables()
                         last_flush = _time.perf_counter()
+            reached_end = True
         except KeyboardInterrupt:
             # The core stops between two steps, so the state is consistent: save it before
             # _finish adds the closing time-series row (a file output, not run state).
@@ -326,6 +356,8 @@ class Simulation:
         finally:
             if bar is not None:
                 bar.close()
+            if not reached_end and self._lock is not None:
+                self._lock.release()
         self.status = "completed"
         if self.gauges is not None and len(self.gauges.t) >= 10 and self.still_sigma is None:
             from .surface import still_tank_sigma
@@ -333,8 +365,12 @@ class Simulation:
             self.still_sigma = still_tank_sigma(self.case)
         if self._snapshots and self._snapshots[-1][0] != self.time:
             self._snapshot()
-        self._finish()
-        self.checkpoint()  # the final state, so a finished run can be extended (--resume with a later time.t_end)
+        try:
+            self._finish()
+            self.checkpoint()  # the final state, so a finished run can be extended (--resume with a later time.t_end)
+        finally:
+            if self._lock is not None:
+                self._lock.release()
         return self.summary
 
     # outputs ----------------------------------------------------------------------------

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from flumesph import Case, CheckpointError, Simulation
+from flumesph.output import RunLock
 
 SETS = [
     "numerics.dx=0.003", 'initial.velocity="column"', "numerics.threads=1", "time.t_end=0.04",
@@ -50,7 +51,7 @@ def deterministic(out: Path) -> dict:
     summary = json.loads((out / "summary.json").read_text())
     for k in ("wall_time_s", "particle_steps_per_s"):
         summary.pop(k)
-    files = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file() and "checkpoint" not in p.parts}
+    files = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file() and "checkpoint" not in p.parts and p.name != RunLock.NAME}
     files.pop("summary.json")
     return {"summary": summary, **files}
 

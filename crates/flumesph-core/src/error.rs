@@ -34,9 +34,10 @@ impl fmt::Display for CoreError {
         match self {
             CoreError::InvalidConfig { field, message } => write!(f, "{field}: {message}"),
             CoreError::Checkpoint(message) => write!(f, "{message}"),
-            CoreError::Instability { time, step, particle, field, value, hint } => write!(
+            // the hint is a field of its own: the command line prints it on its own line
+            CoreError::Instability { time, step, particle, field, value, .. } => write!(
                 f,
-                "instability at t = {time:.6} s (step {step}): particle {particle} has {field} = {value:e}; {hint}"
+                "instability at t = {time:.6} s (step {step}): particle {particle} has {field} = {value:e}"
             ),
         }
     }
