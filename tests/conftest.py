@@ -16,3 +16,10 @@ def tiny_flume():
             "output.timeseries_interval": 0.0005,
         }
     )
+
+
+def pytest_addoption(parser):
+    parser.addoption(
+        "--regen-regression", action="store_true", default=False,
+        help="rewrite tests/regression/data from this build (after a change meant to move the outputs)",
+    )
