@@ -10,6 +10,7 @@ import sys
 import numpy as np
 
 from flumesph import Case
+from flumesph.column import solve_case
 from flumesph.presets import TABLE1
 
 
@@ -18,7 +19,7 @@ def errors(b: float) -> np.ndarray:
     out = []
     for n in range(1, 9):
         case = Case.preset(f"condition-{n}").with_overrides({"bed.unit_width": b})
-        out.append(100 * (case.column().depth_averaged_velocity_ms / float(TABLE1[n]["mean_velocity_ms"]) - 1))
+        out.append(100 * (solve_case(case).depth_averaged_velocity_ms / float(TABLE1[n]["mean_velocity_ms"]) - 1))
     return np.array(out)
 
 

@@ -208,7 +208,6 @@ class Case:
         self._given = given
         self.notes: list[str] = []
         self.warnings: list[str] = []
-        self._column = None
         self._check_rules()
 
     # construction -------------------------------------------------------------------
@@ -311,15 +310,6 @@ class Case:
         H = self["domain.depth"] if kind == "flume" else self["domain.height"]
         return H / max(1, round(H / dx))
 
-    @property
-    def t_end(self) -> float:
-        """The resolved end time, s (see time.t_end)."""
-        v = self["time.t_end"]
-        if v != "auto":
-            return float(v)
-        T = self.relaxation_time() if self["initial.velocity"] == "column" else None
-        return 2.5 * T if T is not None else 120.0
-
     def gravity_vector(self) -> tuple[float, float]:
         """g (sin θ, −cos θ), tan θ = S₀ (exact tilt, not the small-slope g(S₀, −1))."""
         theta = math.atan(self["domain.slope"])
@@ -334,15 +324,6 @@ class Case:
             return max(0.0, self["bed.roughness_height"] - self["bed.datum_below_top"])
         return 0.0
 
-    def column(self):
-        """The steady 1D column-model solution of this case (flumesph.column), solved once:
-        a Case does not change. Raises ValueError where the model does not apply."""
-        if self._column is None:
-            from .column import solve_case
-
-            self._column = solve_case(self)
-        return self._column
-
     def shear_velocity(self, water_depth: float) -> float:
         """u*, m/s: `reference.shear_velocity` if given, else (g h_w S₀)^½ for the water
         depth h_w (m) above the datum (0 without a downhill slope)."""
@@ -352,44 +333,12 @@ class Case:
         g, slope = self["domain.gravity"], self["domain.slope"]
         return math.sqrt(g * water_depth * slope) if slope > 0 and water_depth > 0 else 0.0
 
-    def relaxation_time(self) -> float | None:
-        """T = U/(2 g S₀), s: e-folding time of the depth-averaged velocity in the bulk
-        momentum balance dU/dt = g S₀ − τ_b/(ρH) with τ_b ∝ U² (None without a slope).
-        U is the initial uniform velocity, or the column model's U."""
-        slope, g = self["domain.slope"], self["domain.gravity"]
-        if self["domain.kind"] != "flume" or slope <= 0 or g <= 0:
-            return None
-        v = self["initial.velocity"]
-        if isinstance(v, float) and v != 0:
-            u = abs(v)
-        else:
-            try:
-                u = self.column().depth_averaged_velocity_ms
-            except (ValueError, RuntimeError):
-                return None
-        return u / (2 * g * slope)
-
     @property
     def gauge_range(self) -> tuple[float, float]:
         """(first, last) surface-gauge position, m, with "auto" resolved."""
         L = self["domain.length"]
         a, b = self["surface.x_start"], self["surface.x_end"]
         return (0.1 * L if a == "auto" else float(a), 0.9 * L if b == "auto" else float(b))
-
-    @property
-    def statistics_start(self) -> float:
-        """The resolved start of the statistics window, s (see statistics.start)."""
-        v = self["statistics.start"]
-        t_end = self.t_end
-        if v != "auto":
-            return float(v)
-        if self["initial.velocity"] == "column":
-            T = self.relaxation_time()
-            if T is not None:
-                return min(T, 0.5 * t_end)
-        if t_end >= 40.0:
-            return t_end - 20.0
-        return 0.5 * t_end
 
     def expected_speed(self) -> float:
         """A scale of the flow speed, to check c₀ against (m/s)."""
@@ -474,10 +423,14 @@ class Case:
                     f"must lie inside the flume [0, domain.length = {v['domain.length']:g} m], start ≤ end"
                 )
         start = v["statistics.start"]
-        if start != "auto" and start >= self.t_end:
-            raise CaseError(
-                f"statistics.start ({start:g} s) must be before time.t_end ({self.t_end:g} s): the statistics window would be empty"
-            )
+        if start != "auto":
+            from .column import end_time  # the end time "auto" follows from the column model
+
+            t_end = end_time(self)
+            if start >= t_end:
+                raise CaseError(
+                    f"statistics.start ({start:g} s) must be before time.t_end ({t_end:g} s): the statistics window would be empty"
+                )
         c0, speed = v["fluid.sound_speed"], self.expected_speed()
         if speed > 0 and c0 < 10 * speed:
             self.warnings.append(

@@ -28,64 +28,66 @@ if TYPE_CHECKING:
 FORMAT = 1
 
 
-def _meta(sim: "Simulation") -> dict:
-    st = sim.statistics
-    return {
+def write_checkpoint(sim: "Simulation", directory: Path, keep: int = 2) -> Path:
+    state = sim.state_dict()
+    stats, gauges = state["statistics"], state["gauges"]
+    meta = {
         "format": FORMAT,
         "case": sim.case.name,
-        "steps": sim.steps,
-        "next": sim._next,
-        "wall_time_s": sim.wall_time_s,
-        "timeseries": [list(r) for r in sim.timeseries.rows],
-        "snapshots": [list(s) for s in sim._snapshots],
-        "gauges_t": None if sim.gauges is None else sim.gauges.t,
-        "still_sigma": sim.still_sigma,
-        "statistics": None if st is None else {"t": st.t, "u_da": st.u_da, "surface": st.surface, "samples": st.samples, "start": st.start},
+        "steps": state["steps"],
+        "next": state["next"],
+        "wall_time_s": state["wall_time_s"],
+        "timeseries": state["timeseries"]["rows"],
+        "snapshots": state["snapshots"],
+        "gauges_t": None if gauges is None else gauges["t"],
+        "still_sigma": state["still_sigma"],
+        "statistics": None if stats is None else {k: stats[k] for k in ("t", "u_da", "surface", "samples", "start")},
     }
-
-
-def write_checkpoint(sim: "Simulation", directory: Path, keep: int = 2) -> Path:
-    directory.mkdir(parents=True, exist_ok=True)
-    arrays = {"core": np.frombuffer(sim._solver.save_state(), dtype=np.uint8), "meta": np.frombuffer(json.dumps(_meta(sim)).encode(), dtype=np.uint8)}
-    if sim.gauges is not None:
-        arrays["gauges_elevation"] = sim.gauges.array()
-    if sim.statistics is not None:
-        arrays["stat_n"] = sim.statistics.n
-        for k, v in sim.statistics.sums.items():
+    arrays = {"core": np.frombuffer(state["core"], dtype=np.uint8), "meta": np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)}
+    if gauges is not None:
+        arrays["gauges_elevation"] = gauges["elevation"]
+    if stats is not None:
+        arrays["stat_n"] = stats["n"]
+        for k, v in stats["sums"].items():
             arrays[f"stat_{k}"] = v
     buf = io.BytesIO()
     np.savez(buf, **arrays)
     path = directory / f"checkpoint_{sim.steps:012d}.npz"
+    directory.mkdir(parents=True, exist_ok=True)
     write_atomic(path, buf.getvalue())
     for old in sorted(directory.glob("checkpoint_*.npz"))[:-keep]:
         old.unlink(missing_ok=True)
     return path
 
 
-def _restore(sim: "Simulation", path: Path) -> None:
+def _read(path: Path) -> dict:
+    """The state dict (as `Simulation.state_dict`) held by one checkpoint file."""
     with np.load(path, allow_pickle=False) as z:
         meta = json.loads(z["meta"].tobytes().decode())
         if meta.get("format") != FORMAT:
             raise CheckpointError(f"{path}: checkpoint format {meta.get('format')} is not {FORMAT}")
-        core = z["core"].tobytes()
-        stats = {k[5:]: z[k].copy() for k in z.files if k.startswith("stat_")}
-        gauges = z["gauges_elevation"].copy() if "gauges_elevation" in z.files else None
-    sim._solver.load_state(core)
-    sim._next = {k: float(v) for k, v in meta["next"].items()}
-    sim.wall_time_s = meta["wall_time_s"]
-    sim.timeseries.rows = [tuple(r) for r in meta["timeseries"]]
-    sim._snapshots = [(float(t), str(n)) for t, n in meta["snapshots"]]
-    sim.still_sigma = meta.get("still_sigma")
-    if sim.gauges is not None and gauges is not None:
-        sim.gauges.t = [float(t) for t in meta["gauges_t"]]
-        sim.gauges.elevation = list(gauges)
-    st = sim.statistics
-    if st is not None and meta["statistics"] is not None:
-        m = meta["statistics"]
-        st.t, st.u_da, st.surface, st.samples, st.start = list(m["t"]), list(m["u_da"]), list(m["surface"]), int(m["samples"]), float(m["start"])
-        st.n = stats.pop("n")
-        st.sums = stats
-    sim.status = "resumed"
+        sums = {k[5:]: z[k].copy() for k in z.files if k.startswith("stat_") and k != "stat_n"}
+        stats = None
+        if meta["statistics"] is not None and "stat_n" in z.files:
+            stats = {**meta["statistics"], "n": z["stat_n"].copy(), "sums": sums}
+        gauges = None
+        if meta.get("gauges_t") is not None and "gauges_elevation" in z.files:
+            gauges = {"t": meta["gauges_t"], "elevation": z["gauges_elevation"].copy()}
+        return {
+            "core": z["core"].tobytes(),
+            "steps": meta["steps"],
+            "next": meta["next"],
+            "wall_time_s": meta["wall_time_s"],
+            "snapshots": meta["snapshots"],
+            "still_sigma": meta.get("still_sigma"),
+            "timeseries": {"rows": meta["timeseries"]},
+            "statistics": stats,
+            "gauges": gauges,
+        }
+
+
+def _restore(sim: "Simulation", path: Path) -> None:
+    sim.load_state_dict(_read(path))
 
 
 def read_latest(sim: "Simulation", directory: Path) -> Path:

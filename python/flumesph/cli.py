@@ -20,6 +20,7 @@ import tomllib
 from pathlib import Path
 from typing import Any, Sequence
 
+from .column import end_time, solve_case
 from .errors import CaseError, CheckpointError, FlumesphError, InstabilityError, OutputError
 
 EXIT_BAD_INPUT = 2
@@ -130,7 +131,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             raise CaseError("--resume and --force do not go together: --force starts the run directory afresh")
         sim, out = _resume(args)
         case = sim.case
-        print(f"{case.name}: resuming at t = {sim.time:.6g} s (step {sim.steps}) in {out}, to t = {case.t_end:g} s", file=sys.stderr)
+        print(f"{case.name}: resuming at t = {sim.time:.6g} s (step {sim.steps}) in {out}, to t = {end_time(case):g} s", file=sys.stderr)
     else:
         case = Case.load(args.case)
         if args.sets:
@@ -141,7 +142,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             print(f"warning: {warning}", file=sys.stderr)
         out = Path(args.out) if args.out else Path("runs") / case.name
         sim = Simulation(case, out=out, force=args.force)
-        print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {case.t_end:g} s -> {out}", file=sys.stderr)
+        print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {end_time(case):g} s -> {out}", file=sys.stderr)
     from .resources import estimate, long_run_warning
 
     long_run = long_run_warning(case, estimate(case), from_time=sim.time)
@@ -192,7 +193,7 @@ def _cmd_column(args: argparse.Namespace) -> int:
     if args.points < 2:
         raise CaseError(f"--points ({args.points}) must be at least 2")
     try:
-        sol = case.column()
+        sol = solve_case(case)
     except ValueError as e:
         raise CaseError(str(e)) from None
     y = np.linspace(0.0, sol.y_m[-1], args.points)

@@ -17,12 +17,15 @@ shear remains below), so the root u(0) = 0 is bracketed and found by vectorised 
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .case import Case
+if TYPE_CHECKING:
+    from .case import Case
 
 REFERENCE_DX = 0.0015  # m, where the two drag forms coincide (crates/flumesph-core/src/bed/drag.rs)
 
@@ -120,8 +123,10 @@ def _shear_rate(tau: np.ndarray, nu: float, lm2: np.ndarray | float) -> np.ndarr
     return np.sign(tau) * rate
 
 
+@functools.lru_cache(maxsize=64)
 def solve(params: ColumnParameters, n: int = 2000, rho: float = 1000.0) -> ColumnSolution:
-    """Steady profile u(y) on n intervals of [0, H]."""
+    """Steady profile u(y) on n intervals of [0, H]. Solved once per parameter set (the
+    parameters are a frozen dataclass); the solution's arrays are shared, do not modify."""
     p = params
     if p.nu <= 0 and not p.turbulence and p.smagorinsky_length <= 0:
         raise ValueError("the column model needs a laminar viscosity or a turbulence closure")
@@ -191,4 +196,52 @@ def solve(params: ColumnParameters, n: int = 2000, rho: float = 1000.0) -> Colum
 
 
 def solve_case(case: Case, n: int = 2000) -> ColumnSolution:
+    """The steady column-model solution of a case. Raises ValueError where the model does
+    not apply (not a flume, no forcing, neither viscosity nor closure)."""
     return solve(ColumnParameters.from_case(case), n=n, rho=case["fluid.density"])
+
+
+# the run protocol that follows from the column model ------------------------------------
+def relaxation_time(case: Case) -> float | None:
+    """T = U/(2 g S₀), s: e-folding time of the depth-averaged velocity in the bulk
+    momentum balance dU/dt = g S₀ − τ_b/(ρH) with τ_b ∝ U² (None without a slope).
+    U is the initial uniform velocity, or the column model's U."""
+    slope, g = case["domain.slope"], case["domain.gravity"]
+    if case["domain.kind"] != "flume" or slope <= 0 or g <= 0:
+        return None
+    v = case["initial.velocity"]
+    if isinstance(v, float) and v != 0:
+        u = abs(v)
+    else:
+        try:
+            u = solve_case(case).depth_averaged_velocity_ms
+        except (ValueError, RuntimeError):
+            return None
+    return u / (2 * g * slope)
+
+
+def end_time(case: Case) -> float:
+    """time.t_end resolved, s: "auto" is 2.5 T after a start from the column profile,
+    otherwise the paper's 120 s."""
+    v = case["time.t_end"]
+    if v != "auto":
+        return float(v)
+    T = relaxation_time(case) if case["initial.velocity"] == "column" else None
+    return 2.5 * T if T is not None else 120.0
+
+
+def statistics_start(case: Case) -> float:
+    """statistics.start resolved, s: "auto" is T after a start from the column profile
+    (never past half the run), otherwise the paper's t_end − 20 s when t_end ≥ 40 s, else
+    the second half of the run."""
+    v = case["statistics.start"]
+    t_end = end_time(case)
+    if v != "auto":
+        return float(v)
+    if case["initial.velocity"] == "column":
+        T = relaxation_time(case)
+        if T is not None:
+            return min(T, 0.5 * t_end)
+    if t_end >= 40.0:
+        return t_end - 20.0
+    return 0.5 * t_end

@@ -134,6 +134,12 @@ class TimeSeries:
     def add(self, diag: Mapping[str, Any]) -> None:
         self.rows.append(tuple(diag[src] for _, src in self.COLUMNS))
 
+    def state_dict(self) -> dict[str, Any]:
+        return {"rows": [list(r) for r in self.rows]}
+
+    def load_state_dict(self, state: Mapping[str, Any]) -> None:
+        self.rows = [tuple(r) for r in state["rows"]]
+
     def column(self, name: str) -> np.ndarray:
         i = [c for c, _ in self.COLUMNS].index(name)
         return np.array([r[i] for r in self.rows], dtype=float)

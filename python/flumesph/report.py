@@ -12,6 +12,7 @@ import numpy as np
 
 from . import analysis as an
 from .case import Case
+from .column import solve_case
 from .errors import OutputError
 from .output import read_vtp, write_atomic
 
@@ -83,7 +84,7 @@ def fig07(run, plt, path):
     if ref > 0:
         ax.axhline(ref, color="C3", ls="--", label="measured U (Table 1)")
     try:
-        ax.axhline(run.case.column().depth_averaged_velocity_ms, color="C1", ls=":", label="1D column model")
+        ax.axhline(solve_case(run.case).depth_averaged_velocity_ms, color="C1", ls=":", label="1D column model")
     except (ValueError, RuntimeError):
         pass
     U, ci = s.get("depth_averaged_velocity_ms"), s.get("depth_averaged_velocity_ci95_ms")
@@ -299,7 +300,7 @@ def headline(run: Run) -> list[str]:
     if U is not None:
         refs = [(c["reference.mean_velocity"], f"Table 1's {c['reference.mean_velocity']:g} m/s")]
         try:
-            col = c.column().depth_averaged_velocity_ms
+            col = solve_case(c).depth_averaged_velocity_ms
             refs.append((col, f"the column model's {col:.4f} m/s"))
         except (ValueError, RuntimeError):
             pass
@@ -337,7 +338,8 @@ def _with_still_sigma(run: Run) -> None:
     """Runs that finished before the still-tank floor was in the summary get it here."""
     s = run.summary
     if s.get("surface_sigma_mm") is not None and s.get("surface_sigma_still_tank_mm") is None and run.gauges() is not None:
-        from .surface import LATTICE_NOISE_FACTOR, still_tank_sigma
+        from .simulation import still_tank_sigma
+        from .surface import LATTICE_NOISE_FACTOR
 
         still = still_tank_sigma(run.case)
         if still is not None:

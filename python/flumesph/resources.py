@@ -9,6 +9,7 @@ import resource
 from dataclasses import dataclass
 
 from .case import Case
+from .column import end_time
 from .errors import CaseError
 
 # Peak address space the solver adds per particle (fluid + wall), bytes. Measured on
@@ -73,7 +74,7 @@ def estimate(case: Case) -> Estimate:
     dt = case["numerics.cfl"] * h / c0
     if nu > 0:
         dt = min(dt, 0.125 * h * h / nu)
-    steps = math.ceil(case.t_end / dt)
+    steps = math.ceil(end_time(case) / dt)
     threads = case["numerics.threads"] or (os.cpu_count() or 1)
     rate = PARTICLE_STEPS_PER_S * (1.0 + SECOND_THREAD_GAIN * (threads - 1))
     n = n_fluid + n_wall
@@ -137,7 +138,7 @@ def check_fits(case: Case) -> Estimate:
 def long_run_warning(case: Case, est: Estimate, from_time: float = 0.0) -> str | None:
     """One line when the run from `from_time` (s) to its end will take more than a day at
     the measured throughput."""
-    left = max(0.0, 1.0 - from_time / case.t_end)
+    left = max(0.0, 1.0 - from_time / end_time(case))
     wall, steps = est.wall_s * left, est.steps * left
     if wall <= DAY_S:
         return None

@@ -16,8 +16,10 @@ import numpy as np
 
 from . import _core
 from .case import Case
+from .column import end_time, solve_case, statistics_start
 from .errors import CheckpointError, InstabilityError, OutputError
 from .statistics import FlumeStatistics
+from .analysis import fluctuations
 from .surface import SurfaceGauges
 from .output import RunLock, TimeSeries, prepare_run_directory, profiles_csv, write_netcdf_atomic, pvd_text, vtp_bytes, write_atomic, write_json
 
@@ -100,7 +102,7 @@ def core_initial(case: Case) -> dict[str, Any]:
     if v == "rest":
         return {"kind": "rest"}
     if v == "column":
-        col = case.column()
+        col = solve_case(case)
         return {"kind": "profile", "y": col.y_m.tolist(), "u": col.u_ms.tolist()}
     if v == "profile":
         return {"kind": "profile", "y": case["initial.profile_y"], "u": case["initial.profile_u"]}
@@ -153,6 +155,35 @@ class Simulation:
 
     # checkpoints ------------------------------------------------------------------------
     CHECKPOINT_KEEP = 2
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything a resume needs: the core's state (bytes), the output schedule, the
+        wall time, and the state of the time series, the snapshot list, the statistics and
+        the gauges."""
+        return {
+            "core": self._solver.save_state(),
+            "steps": self.steps,
+            "next": dict(self._next),
+            "wall_time_s": self.wall_time_s,
+            "snapshots": [list(s) for s in self._snapshots],
+            "still_sigma": self.still_sigma,
+            "timeseries": self.timeseries.state_dict(),
+            "statistics": None if self.statistics is None else self.statistics.state_dict(),
+            "gauges": None if self.gauges is None else self.gauges.state_dict(),
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self._solver.load_state(state["core"])
+        self._next = {k: float(v) for k, v in state["next"].items()}
+        self.wall_time_s = state["wall_time_s"]
+        self._snapshots = [(float(t), str(n)) for t, n in state["snapshots"]]
+        self.still_sigma = state.get("still_sigma")
+        self.timeseries.load_state_dict(state["timeseries"])
+        if self.statistics is not None and state.get("statistics") is not None:
+            self.statistics.load_state_dict(state["statistics"])
+        if self.gauges is not None and state.get("gauges") is not None:
+            self.gauges.load_state_dict(state["gauges"])
+        self.status = "resumed"
 
     def checkpoint(self) -> Path | None:
         """Writes DIR/checkpoint/checkpoint_<steps>.npz (temporary file, flush, rename)
@@ -293,7 +324,7 @@ class Simulation:
     def run(self, progress: bool = False) -> dict[str, Any]:
         """Runs to time.t_end with the output schedule; returns the summary. On Ctrl-C or
         a blow-up the outputs so far are written before the exception propagates."""
-        t_end = self.case.t_end
+        t_end = end_time(self.case)
         snap_dt = self.case["output.snapshot_interval"] or t_end / 20
         ts_dt = self.case["output.timeseries_interval"] or t_end / 500
         stat_dt = self.case["statistics.interval"]
@@ -360,8 +391,6 @@ class Simulation:
                 self._lock.release()
         self.status = "completed"
         if self.gauges is not None and len(self.gauges.t) >= 10 and self.still_sigma is None:
-            from .surface import still_tank_sigma
-
             self.still_sigma = still_tank_sigma(self.case)
         if self._snapshots and self._snapshots[-1][0] != self.time:
             self._snapshot()
@@ -391,7 +420,7 @@ class Simulation:
         if prof is None:
             return None
         try:
-            col = self.case.column()
+            col = solve_case(self.case)
             prof["column_u_ms"] = np.interp(prof["y_m"], col.y_m, col.u_ms, right=np.nan)
         except (ValueError, RuntimeError):
             prof["column_u_ms"] = np.full_like(prof["y_m"], np.nan)
@@ -461,7 +490,7 @@ class Simulation:
             if self.gauges is not None and len(self.gauges.t) >= 2:
                 out.update(self.gauges.summary(self.still_sigma))
         else:
-            start = self.case.statistics_start
+            start = statistics_start(self.case)
             t = self.timeseries.column("time_s") if self.timeseries.rows else np.array([])
             u = self.timeseries.column("depth_averaged_velocity_ms") if self.timeseries.rows else np.array([])
             window = t >= start
@@ -492,3 +521,28 @@ def _progress_bar(t_end: float, t0: float):
         bar_format="{l_bar}{bar}| t = {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]",
         dynamic_ncols=True,
     )
+
+
+STILL_TANK_DURATION_S = 0.2
+
+
+def still_tank_sigma(case) -> float | None:
+    """σ (m) that these gauges read on still water: the case's flume at rest, level, without
+    bed drag or forcing, 0.06 m (at least 20 Δx) long, with the same Δx, depth and numerics,
+    sampled every 5 ms over STILL_TANK_DURATION_S. That is the floor set by the lattice and the
+    ∇·r search resolution (0.004-0.005 mm at Δx 1.5-3 mm). None for other domain kinds."""
+    if case["domain.kind"] != "flume":
+        return None
+    dx = case["numerics.dx"]
+    length = max(0.06, 20 * dx)
+    still = case.with_overrides({
+        "domain.length": length, "domain.slope": 0.0, "initial.velocity": "rest", "bed.drag": False,
+        "body_force.x": 0.0, "body_force.y": 0.0, "time.t_end": STILL_TANK_DURATION_S, "statistics.start": 0.0,
+        "surface.x_start": "auto", "surface.x_end": "auto", "surface.spacing": min(case["surface.spacing"], length / 10),
+    })
+    sim = Simulation(still)
+    gauges = SurfaceGauges(still)
+    for t in np.arange(0.02, STILL_TANK_DURATION_S + 1e-9, 0.005):
+        sim.advance_to(float(t))
+        gauges.sample(sim)
+    return float(fluctuations(gauges.array()).std())

@@ -16,13 +16,12 @@ intensities follow.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from .simulation import Simulation
-
+from .column import statistics_start
+from .sampling import FlowState
 from .analysis import fit_ks, log_law, mean_confidence_interval, msep, relative_drift
 
 
@@ -66,7 +65,7 @@ class FlumeStatistics:
         self.length = case["domain.length"]
         self.bin_width = 2 * case.h
         self.nbins = max(1, int(math.floor(self.length / self.bin_width)))
-        self.start = case.statistics_start
+        self.start = statistics_start(case)
         H = case["domain.depth"]
         nx = case["statistics.profile_columns"]
         self.px = (np.arange(nx) + 0.5) * self.length / nx
@@ -93,7 +92,7 @@ class FlumeStatistics:
         surface = float(top.mean() + 0.5 * self.dy) if top.size else float("nan")
         return u_da, surface
 
-    def sample(self, sim: "Simulation") -> dict[str, float]:
+    def sample(self, sim: FlowState) -> dict[str, float]:
         u_da, surface = self.measure(sim.particles())
         t = sim.time
         self.t.append(t)
@@ -109,6 +108,17 @@ class FlumeStatistics:
                 self.sums[key] += np.where(ok, val, 0.0).reshape(X.shape)
             self.samples += 1
         return {"depth_averaged_velocity_ms": u_da, "surface_elevation_m": surface}
+
+    def state_dict(self) -> dict[str, Any]:
+        """The sampled series and the running sums (arrays), everything a resume needs."""
+        return {"t": list(self.t), "u_da": list(self.u_da), "surface": list(self.surface), "samples": self.samples,
+                "start": self.start, "n": self.n, "sums": dict(self.sums)}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.t, self.u_da, self.surface = list(state["t"]), list(state["u_da"]), list(state["surface"])
+        self.samples, self.start = int(state["samples"]), float(state["start"])
+        self.n = state["n"]
+        self.sums = dict(state["sums"])
 
     # results ------------------------------------------------------------------------
     def window(self) -> np.ndarray:

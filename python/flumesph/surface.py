@@ -9,14 +9,10 @@ fluid particle near the gauge, so it always brackets the crossing. Sampled every
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from .analysis import fluctuations
-
-if TYPE_CHECKING:
-    from .simulation import Simulation
+from .sampling import FlowState
 
 
 class SurfaceGauges:
@@ -32,12 +28,12 @@ class SurfaceGauges:
         self.t: list[float] = []
         self.elevation: list[np.ndarray] = []
 
-    def measure(self, sim: "Simulation") -> np.ndarray:
+    def measure(self, sim: FlowState) -> np.ndarray:
         """Elevations (m above the flume bed) at the gauges now."""
         p = sim.particles()
         fluid = ~p["is_wall"].astype(bool)
         x, y = p["x"][fluid], p["y"][fluid]
-        L = sim.case["domain.length"]
+        L = self.case["domain.length"]
         top = np.empty(len(self.x))
         for i, xg in enumerate(self.x):  # 65 gauges: a loop over gauges, not particles
             d = np.abs((x - xg + 0.5 * L) % L - 0.5 * L)
@@ -50,9 +46,17 @@ class SurfaceGauges:
         k = np.argmin(np.abs(div - self.threshold), axis=1)
         return Y[np.arange(len(self.x)), k]
 
-    def sample(self, sim: "Simulation") -> None:
+    def sample(self, sim: FlowState) -> None:
         self.t.append(sim.time)
         self.elevation.append(self.measure(sim))
+
+    def state_dict(self) -> dict:
+        """The samples so far: times (s) and the (samples, gauges) elevation array (m)."""
+        return {"t": list(self.t), "elevation": self.array()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.t = [float(t) for t in state["t"]]
+        self.elevation = list(np.asarray(state["elevation"]))
 
     def array(self) -> np.ndarray:
         return np.array(self.elevation) if self.elevation else np.empty((0, len(self.x)))
@@ -100,28 +104,3 @@ class SurfaceGauges:
 # σ of a flowing surface counts as measured only above this many times the still-tank σ at
 # the same Δx: below it, a fifth or more of its variance (1/3²) would be the gauges' own noise.
 LATTICE_NOISE_FACTOR = 3.0
-STILL_TANK_DURATION_S = 0.2
-
-
-def still_tank_sigma(case) -> float | None:
-    """σ (m) that these gauges read on still water: the case's flume at rest, level, without
-    bed drag or forcing, 0.06 m (at least 20 Δx) long, with the same Δx, depth and numerics,
-    sampled every 5 ms over STILL_TANK_DURATION_S. That is the floor set by the lattice and the
-    ∇·r search resolution (0.004-0.005 mm at Δx 1.5-3 mm). None for other domain kinds."""
-    from .simulation import Simulation
-
-    if case["domain.kind"] != "flume":
-        return None
-    dx = case["numerics.dx"]
-    length = max(0.06, 20 * dx)
-    still = case.with_overrides({
-        "domain.length": length, "domain.slope": 0.0, "initial.velocity": "rest", "bed.drag": False,
-        "body_force.x": 0.0, "body_force.y": 0.0, "time.t_end": STILL_TANK_DURATION_S, "statistics.start": 0.0,
-        "surface.x_start": "auto", "surface.x_end": "auto", "surface.spacing": min(case["surface.spacing"], length / 10),
-    })
-    sim = Simulation(still)
-    gauges = SurfaceGauges(still)
-    for t in np.arange(0.02, STILL_TANK_DURATION_S + 1e-9, 0.005):
-        sim.advance_to(float(t))
-        gauges.sample(sim)
-    return float(fluctuations(gauges.array()).std())

@@ -12,6 +12,7 @@ import numpy as np
 
 from . import analysis as an
 from .case import Case
+from .column import solve_case
 
 VELOCITY_TARGET_PCT = 7.0  # U against Table 1 (issue 24: the data's own floor is 5.96 %)
 COLUMN_TARGET_PCT = 3.0  # the SPH's U against its 1D column model
@@ -60,7 +61,7 @@ def condition_row(run: str | Path) -> dict[str, Any]:
     run = Path(run)
     case = Case.from_toml(run / "case.toml")
     s = json.loads((run / "summary.json").read_text())
-    col = case.column()
+    col = solve_case(case)
     ref_u = case["reference.mean_velocity"] or math.nan
     prof = read_profiles(run)
     surface = run_surface(case, s)
@@ -264,7 +265,7 @@ def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progr
         u = s["depth_averaged_velocity_ms"]
         rows.append({"check": f"{case.name}: depth-averaged velocity", "measured": ref_u, "simulated": u, "unit": "m/s", "target": f"within {VELOCITY_TARGET_PCT:g} %",
                      "pass": u is not None and abs(u / ref_u - 1) < VELOCITY_TARGET_PCT / 100, "error_pct": None if u is None else 100 * (u / ref_u - 1)})
-        col = case.column().depth_averaged_velocity_ms
+        col = solve_case(case).depth_averaged_velocity_ms
         rows.append({"check": f"{case.name}: SPH against its column model", "measured": col, "simulated": u, "unit": "m/s", "target": f"within {COLUMN_TARGET_PCT:g} %",
                      "pass": u is not None and abs(u / col - 1) < COLUMN_TARGET_PCT / 100, "error_pct": None if u is None else 100 * (u / col - 1)})
         rows.append({"check": f"{case.name}: column-model velocity", "measured": ref_u, "simulated": col, "unit": "m/s", "target": f"within {VELOCITY_TARGET_PCT:g} %",

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from flumesph import Case, CaseError
-from flumesph.column import ColumnParameters, half_chord, mixing_length, solve, solve_case
+from flumesph.column import ColumnParameters, end_time, half_chord, mixing_length, relaxation_time, solve, solve_case, statistics_start
 from flumesph.presets import TABLE1
 from flumesph.statistics import fit_ks, log_law, msep, steady_time
 
@@ -25,7 +25,7 @@ def test_condition_presets_follow_table1(n):
     assert c.datum == pytest.approx(hd - 0.004)
     assert (c["numerics.dx"], c["numerics.h_over_dx"], c["fluid.sound_speed"], c["numerics.cfl"]) == (0.0015, 1.5, 60.0, 0.15)
     assert (c["turbulence.model"], c["bed.drag"], c["bed.drag_coefficient"], c["numerics.filter_interval"]) == ("mixing-length", True, 0.8, 30)
-    assert c.statistics_start == 100.0  # the paper's window: the last 20 s of 120 s
+    assert statistics_start(c) == 100.0  # the paper's window: the last 20 s of 120 s
     assert (c["numerics.kernel"], c["numerics.integrator"], c["numerics.density_filter"]) == ("cubic-spline", "predictor-corrector", "mls")
 
 
@@ -40,9 +40,9 @@ def test_condition_presets_run_the_validated_recipe_by_default(n):
     assert (c["numerics.kernel"], c["numerics.shifting"], c["numerics.boundary"], c["numerics.wall_offset"]) == ("wendland-c2", 2.0, "mdbc", 0.25)
     assert (c["numerics.density_filter"], c["numerics.integrator"], c["fluid.sound_speed"]) == ("none", "verlet", 15.0)
     assert c["initial.velocity"] == "column" and c["time.t_end"] == "auto"
-    T = c.column().depth_averaged_velocity_ms / (2 * 9.81 * float(TABLE1[n]["bed_slope"]))
-    assert c.relaxation_time() == pytest.approx(T, rel=1e-4)  # tan θ = S₀ in the case, g the same
-    assert (c.statistics_start, c.t_end) == (pytest.approx(T, rel=1e-4), pytest.approx(2.5 * T, rel=1e-4))
+    T = solve_case(c).depth_averaged_velocity_ms / (2 * 9.81 * float(TABLE1[n]["bed_slope"]))
+    assert relaxation_time(c) == pytest.approx(T, rel=1e-4)  # tan θ = S₀ in the case, g the same
+    assert (statistics_start(c), end_time(c)) == (pytest.approx(T, rel=1e-4), pytest.approx(2.5 * T, rel=1e-4))
     # the physics (bed, closure, reference data) is the same under either scheme
     paper = c.with_overrides({"numerics.scheme": "sphysics"})
     for key in ("domain.depth", "domain.slope", "bed.roughness_height", "bed.unit_width", "turbulence.model", "reference.mean_velocity"):
@@ -50,7 +50,7 @@ def test_condition_presets_run_the_validated_recipe_by_default(n):
 
 
 def test_condition_8_relaxes_three_times_slower_than_condition_1():
-    t1, t8 = (Case.preset(f"condition-{n}").relaxation_time() for n in (1, 8))
+    t1, t8 = (relaxation_time(Case.preset(f"condition-{n}")) for n in (1, 8))
     assert 2.7 < t8 / t1 < 3.3, (t1, t8)
 
 
@@ -91,15 +91,15 @@ def test_column_start_needs_a_flume_with_forcing():
 
 def test_auto_window_after_a_column_start_is_one_to_two_and_a_half_relaxation_times():
     c = Case.preset("condition-1").with_overrides({"numerics.scheme": "sphysics", "initial.velocity": "column", "time.t_end": "auto"})
-    u = c.column().depth_averaged_velocity_ms
-    assert u == solve_case(c).depth_averaged_velocity_ms  # the cached solution is the column model's
+    u = solve_case(c).depth_averaged_velocity_ms
+    assert solve_case(c) is solve_case(Case.from_dict(c.to_dict()))  # solved once per parameter set
     T = u / (2 * 9.81 * 0.004)
-    assert c.statistics_start == pytest.approx(T, rel=1e-6)
-    assert c.t_end == pytest.approx(2.5 * T, rel=1e-6)
+    assert statistics_start(c) == pytest.approx(T, rel=1e-6)
+    assert end_time(c) == pytest.approx(2.5 * T, rel=1e-6)
     short = c.with_overrides({"time.t_end": 2.0})
-    assert short.statistics_start == 1.0  # never past half of a short run
+    assert statistics_start(short) == 1.0  # never past half of a short run
     # without a column start, "auto" is the paper's 120 s
-    assert c.with_overrides({"initial.velocity": 0.28}).t_end == 120.0
+    assert end_time(c.with_overrides({"initial.velocity": 0.28})) == 120.0
 
 
 def test_half_chord_and_mixing_length_hand_values():
