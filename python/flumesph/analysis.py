@@ -109,6 +109,17 @@ def bed_shear_stress(rho: float, g: float, slope: float, depth: float, roughness
     return rho * g * slope * (depth - roughness_height)
 
 
+def stress_at_level(y: np.ndarray, tau: np.ndarray, level: float) -> float | None:
+    """τ (Pa) of a profile read at height `level` (m), linear between the finite points;
+    None with fewer than two. The bed shear stress of a run or of the column model is this
+    at `Case.roughness_top`."""
+    y, tau = np.asarray(y, dtype=float), np.asarray(tau, dtype=float)
+    good = np.isfinite(tau)
+    if good.sum() < 2:
+        return None
+    return float(np.interp(level, y[good], tau[good]))
+
+
 def linear_shear_stress(y: np.ndarray, tau_b: float, depth: float, roughness_height: float) -> np.ndarray:
     """τ(y) = τ_b (H − y)/(H − h_d) (paper Eq. 19), Pa."""
     return tau_b * (depth - np.asarray(y)) / (depth - roughness_height)

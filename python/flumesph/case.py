@@ -291,6 +291,10 @@ class Case:
     def __repr__(self) -> str:
         return f"Case({self.name!r})"
 
+    def changed_fields(self, other: "Case") -> list[str]:
+        """The dotted keys whose values differ between this case and `other`, sorted."""
+        return sorted(k for k in self._values if self._values[k] != other._values[k])
+
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Case) and other._values == self._values
 
@@ -323,6 +327,12 @@ class Case:
         if self["domain.kind"] == "flume" and self["bed.drag"]:
             return max(0.0, self["bed.roughness_height"] - self["bed.datum_below_top"])
         return 0.0
+
+    @property
+    def roughness_top(self) -> float:
+        """The level (m above the flume bed) at which the bed shear stress is read: the
+        sphere tops h_d over a sphere bed, the flume bed otherwise."""
+        return self["bed.roughness_height"] if self["bed.drag"] else 0.0
 
     def shear_velocity(self, water_depth: float) -> float:
         """u*, m/s: `reference.shear_velocity` if given, else (g h_w S₀)^½ for the water

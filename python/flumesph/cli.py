@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import signal
 import sys
 import tomllib
 from pathlib import Path
@@ -85,13 +84,8 @@ def _cmd_presets(_: argparse.Namespace) -> int:
     return 0
 
 
-# Fields that may change when a run is resumed: they do not touch the state already computed
-# (every thread count gives the same bits, so the thread settings are free too).
-RESUMABLE_CHANGES = ("time.t_end", "output.snapshot_interval", "output.timeseries_interval", "output.checkpoint_interval", "numerics.threads", "numerics.adaptive_threads")
-
-
 def _resume(args: argparse.Namespace):
-    from .case import Case, _flatten
+    from .case import Case
     from .simulation import Simulation
 
     spec = Path(args.case)
@@ -101,24 +95,8 @@ def _resume(args: argparse.Namespace):
         out = spec
     else:
         out = Path("runs") / Case.load(args.case).name
-    sim = Simulation.load(out)
-    stored = sim.case
-    asked = stored if spec.is_dir() and not args.out else Case.load(args.case)
-    if args.sets:
-        asked = asked.with_overrides(parse_sets(args.sets))
-    a, b = _flatten(stored.to_dict()), _flatten(asked.to_dict())
-    changed = sorted(k for k in a if a[k] != b.get(k) and k not in RESUMABLE_CHANGES)
-    if changed:
-        k = changed[0]
-        raise CaseError(
-            f"--resume: {out} holds a run of a different case ({k} = {a[k]!r} there, {b.get(k)!r} asked); "
-            f"only {', '.join(RESUMABLE_CHANGES)} may change on resume"
-        )
-    if asked != stored:
-        from .output import write_atomic
-
-        sim.case = asked
-        write_atomic(out / "case.toml", asked.to_toml())
+    case = None if spec.is_dir() and not args.out else Case.load(args.case)
+    sim = Simulation.load(out, case=case, overrides=parse_sets(args.sets) if args.sets else None)
     return sim, out
 
 
@@ -149,11 +127,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if long_run:
         print(f"warning: {long_run}", file=sys.stderr)
 
-    def on_term(signum, frame):  # SIGTERM stops like Ctrl-C
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, on_term)
-    try:
+    try:  # Simulation.run stops on Ctrl-C or SIGTERM with a checkpoint, then raises KeyboardInterrupt
         summary = sim.run(progress=not args.no_progress)
     except KeyboardInterrupt:
         print(
@@ -185,6 +159,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 def _cmd_column(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from .analysis import stress_at_level
     from .case import Case
 
     case = Case.load(args.case)
@@ -204,7 +179,7 @@ def _cmd_column(args: argparse.Namespace) -> int:
         "datum_m": sol.datum_m,
         "depth_m": float(sol.y_m[-1]),
         "water_depth_mm": 1e3 * (float(sol.y_m[-1]) - sol.datum_m),
-        "bed_shear_stress_pa": float(np.interp(case["bed.roughness_height"] if case["bed.drag"] else 0.0, sol.y_m, sol.tau_pa)),
+        "bed_shear_stress_pa": stress_at_level(sol.y_m, sol.tau_pa, case.roughness_top),
         "y_m": y.tolist(),
         "u_ms": np.interp(y, sol.y_m, sol.u_ms).tolist(),
         "tau_pa": np.interp(y, sol.y_m, sol.tau_pa).tolist(),

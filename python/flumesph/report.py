@@ -141,7 +141,7 @@ def fig10(run, plt, path):
         return None
     c = run.case
     H = _surface(run)
-    hd = c["bed.roughness_height"] if c["bed.drag"] else 0.0
+    hd = c.roughness_top
     tau_b = an.bed_shear_stress(c["fluid.density"], c["domain.gravity"], math.sin(math.atan(c["domain.slope"])), H, hd)
     if tau_b <= 0:
         return None

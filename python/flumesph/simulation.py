@@ -10,14 +10,14 @@ import signal
 import threading
 import time as _time
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import numpy as np
 
 from . import _core
 from .case import Case
 from .column import end_time, solve_case, statistics_start
-from .errors import CheckpointError, InstabilityError, OutputError
+from .errors import CaseError, CheckpointError, InstabilityError, OutputError
 from .statistics import FlumeStatistics
 from .analysis import fluctuations
 from .surface import SurfaceGauges
@@ -197,11 +197,17 @@ class Simulation:
         self._last_checkpoint = _time.perf_counter()
         return path
 
+    # Fields that may change when a run is resumed: they do not touch the state already
+    # computed (every thread count gives the same bits, so the thread settings are free too).
+    RESUMABLE_CHANGES = ("time.t_end", "output.snapshot_interval", "output.timeseries_interval", "output.checkpoint_interval", "numerics.threads", "numerics.adaptive_threads")
+
     @classmethod
-    def load(cls, directory: str | Path) -> "Simulation":
-        """The Simulation of run directory `directory` at its last readable checkpoint
-        (the case from its case.toml); `run()` continues it, with outputs in the same
-        directory."""
+    def load(cls, directory: str | Path, *, case: Case | None = None, overrides: Mapping[str, Any] | None = None) -> "Simulation":
+        """The Simulation of run directory `directory` at its last readable checkpoint;
+        `run()` continues it, with outputs in the same directory. The case is the one in
+        its case.toml, or `case` if given, with `overrides` (same keys as --set) on top;
+        only RESUMABLE_CHANGES may differ from the stored case (CaseError otherwise), and a
+        changed case is written to case.toml."""
         from .checkpoint import read_latest
 
         directory = Path(directory)
@@ -209,12 +215,25 @@ class Simulation:
             raise CheckpointError(f"{directory} is not a run directory (no case.toml)")
         lock = RunLock(directory).acquire()
         try:
-            case = Case.from_toml(directory / "case.toml")
+            stored = Case.from_toml(directory / "case.toml")
+            asked = case if case is not None else stored
+            if overrides:
+                asked = asked.with_overrides(overrides)
+            changed = [k for k in stored.changed_fields(asked) if k not in cls.RESUMABLE_CHANGES]
+            if changed:
+                k = changed[0]
+                raise CaseError(
+                    f"--resume: {directory} holds a run of a different case ({k} = {stored[k]!r} there, {asked[k]!r} asked); "
+                    f"only {', '.join(cls.RESUMABLE_CHANGES)} may change on resume"
+                )
             # temporary files of writes cut short by a kill (the real files are complete or absent)
             for stale in [*directory.glob(".*.tmp"), *directory.glob("snapshots/.*.tmp")]:
                 stale.unlink(missing_ok=True)
-            sim = cls(case, out=directory, _resume=True, _lock=lock)
+            sim = cls(stored, out=directory, _resume=True, _lock=lock)
             read_latest(sim, directory / "checkpoint")
+            if asked != stored:
+                sim.case = asked
+                write_atomic(directory / "case.toml", asked.to_toml())
         except BaseException:
             lock.release()
             raise
@@ -321,15 +340,25 @@ class Simulation:
                 signal.signal(sig, h)
             self._stop_requested = False
 
+    def _schedules(self, t_end: float) -> list[tuple[str, float, Any]]:
+        """(name in the saved schedule `_next`, interval in simulated s, action), in the
+        order they run when due at the same time: samplers before writers."""
+        out = [
+            ("ts", self.case["output.timeseries_interval"] or t_end / 500, self._timeseries_row),
+            ("snap", self.case["output.snapshot_interval"] or t_end / 20, self._snapshot),
+        ]
+        if self.gauges is not None:
+            out.insert(0, ("surf", self.case["surface.interval"], lambda: self.gauges.sample(self)))
+        if self.statistics is not None:
+            out.insert(0, ("stat", self.case["statistics.interval"], lambda: self.statistics.sample(self)))
+        return out
+
     def run(self, progress: bool = False) -> dict[str, Any]:
         """Runs to time.t_end with the output schedule; returns the summary. On Ctrl-C or
         a blow-up the outputs so far are written before the exception propagates."""
         t_end = end_time(self.case)
-        snap_dt = self.case["output.snapshot_interval"] or t_end / 20
-        ts_dt = self.case["output.timeseries_interval"] or t_end / 500
-        stat_dt = self.case["statistics.interval"]
         ck_dt = self.case["output.checkpoint_interval"]
-        surf_dt = self.case["surface.interval"]
+        schedules = self._schedules(t_end)
         nxt = self._next
         if self.out is not None:
             self._lock = (self._lock or RunLock(self.out)).acquire()
@@ -340,24 +369,11 @@ class Simulation:
         try:
             with self._stop_safely():
                 while True:
-                    if self.time >= nxt["stat"]:
-                        assert self.statistics is not None
-                        self.statistics.sample(self)
-                        while nxt["stat"] <= self.time:
-                            nxt["stat"] += stat_dt
-                    if self.time >= nxt["surf"]:
-                        assert self.gauges is not None
-                        self.gauges.sample(self)
-                        while nxt["surf"] <= self.time:
-                            nxt["surf"] += surf_dt
-                    if self.time >= nxt["ts"]:
-                        self._timeseries_row()
-                        while nxt["ts"] <= self.time:
-                            nxt["ts"] += ts_dt
-                    if self.time >= nxt["snap"]:
-                        self._snapshot()
-                        while nxt["snap"] <= self.time:
-                            nxt["snap"] += snap_dt
+                    for name, interval, action in schedules:
+                        if self.time >= nxt[name]:
+                            action()
+                            while nxt[name] <= self.time:
+                                nxt[name] += interval
                     if bar is not None:
                         bar.n = min(self.time, t_end)
                         rate = self.steps / self.wall_time_s if self.wall_time_s > 0 else 0.0
@@ -368,7 +384,7 @@ class Simulation:
                     # All outputs due at this time are done: a consistent point to save.
                     if self.out is not None and _time.perf_counter() - self._last_checkpoint >= ck_dt:
                         self.checkpoint()
-                    self.advance_to(min(nxt["snap"], nxt["ts"], nxt["stat"], nxt["surf"], t_end))
+                    self.advance_to(min(*(nxt[name] for name, _, _ in schedules), t_end))
                     if self.out is not None and _time.perf_counter() - last_flush > 10.0:
                         self._write_tables()
                         last_flush = _time.perf_counter()

@@ -22,7 +22,7 @@ import numpy as np
 
 from .column import statistics_start
 from .sampling import FlowState
-from .analysis import fit_ks, log_law, mean_confidence_interval, msep, relative_drift
+from .analysis import fit_ks, log_law, mean_confidence_interval, msep, relative_drift, stress_at_level
 
 
 def window_is_steady(u: np.ndarray, window_s: float, drift_pct_per_s: float, tolerance: float, drift_tolerance: float) -> bool | None:
@@ -209,10 +209,8 @@ class FlumeStatistics:
         if prof is None:
             return out
         y, u, tau = prof["y_m"], prof["u_ms"], prof["tau_pa"]
-        hd = case["bed.roughness_height"] if case["bed.drag"] else 0.0
-        good = np.isfinite(tau)
-        if good.sum() >= 2:
-            out["bed_shear_stress_pa"] = float(np.interp(hd, y[good], tau[good]))
+        hd = case.roughness_top
+        out["bed_shear_stress_pa"] = stress_at_level(y, tau, hd)
         # log law above the roughness tops, below the surface region, y from the datum
         surface = float(np.mean(surf[w]))
         sel = np.isfinite(u) & (y > hd + self.dx) & (y < surface - 2 * self.dx) & (u > 0)

@@ -23,7 +23,7 @@ def bed_stress(case: Case, surface: float) -> tuple[float, float]:
     """(τ_b, h_d): the uniform-flow bed shear stress τ_b = ρ g S₀ (H − h_d), Pa, for the mean
     surface elevation H = `surface` (m above y = 0), and the roughness height h_d (0 without
     the bed drag)."""
-    hd = case["bed.roughness_height"] if case["bed.drag"] else 0.0
+    hd = case.roughness_top
     return an.bed_shear_stress(case["fluid.density"], case["domain.gravity"], math.sin(math.atan(case["domain.slope"])), surface, hd), hd
 
 
