@@ -24,6 +24,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from . import _core
+
 if TYPE_CHECKING:
     from .case import Case
 
@@ -103,13 +105,13 @@ class ColumnSolution:
 
 
 def half_chord(y: np.ndarray, r: float, h_d: float) -> np.ndarray:
-    z = y + r - h_d
-    s = np.clip(r * r - z * z, 0.0, None)
-    return np.where((y >= 0.0) & (y <= h_d), np.sqrt(s), 0.0)
+    """l_r(y), m: the core's half chord (the bed drag's), at heights y (m)."""
+    return _core.half_chord(np.ascontiguousarray(y, dtype=np.float64), float(r), float(h_d))
 
 
 def mixing_length(y: np.ndarray, depth: float, kappa: float, lam: float) -> np.ndarray:
-    return np.where(y <= 0.0, 0.0, np.where(y <= (lam / kappa) * depth, kappa * y, lam * depth))
+    """l_m(y; H), m: the core's mixing length (the closure's), at heights y (m)."""
+    return _core.mixing_length(np.ascontiguousarray(y, dtype=np.float64), float(depth), float(kappa), float(lam))
 
 
 def _shear_rate(tau: np.ndarray, nu: float, lm2: np.ndarray | float) -> np.ndarray:

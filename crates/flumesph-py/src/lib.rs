@@ -216,9 +216,35 @@ impl Solver {
     }
 }
 
+/// l_m(y; H), m, of the mixing-length closure at heights y (m above the zero-velocity
+/// level), as the solver evaluates it (flumesph_core::turbulence::mixing_length).
+#[pyfunction]
+fn mixing_length<'py>(py: Python<'py>, y: PyReadonlyArray1<'py, f64>, depth: f64, kappa: f64, lam: f64) -> Bound<'py, numpy::PyArray1<f64>> {
+    let l: Vec<f64> = y
+        .as_array()
+        .iter()
+        .map(|&y| flumesph_core::turbulence::mixing_length::mixing_length(y, depth, kappa, lam))
+        .collect();
+    l.into_pyarray(py)
+}
+
+/// l_r(y), m: the half chord at heights y (m) of a sphere of radius r whose top is at h_d,
+/// as the bed drag evaluates it (flumesph_core::bed::drag::half_chord).
+#[pyfunction]
+fn half_chord<'py>(py: Python<'py>, y: PyReadonlyArray1<'py, f64>, r: f64, h_d: f64) -> Bound<'py, numpy::PyArray1<f64>> {
+    let l: Vec<f64> = y
+        .as_array()
+        .iter()
+        .map(|&y| flumesph_core::bed::drag::half_chord(y, r, h_d))
+        .collect();
+    l.into_pyarray(py)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Solver>()?;
+    m.add_function(wrap_pyfunction!(mixing_length, m)?)?;
+    m.add_function(wrap_pyfunction!(half_chord, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     let loops = PyDict::new(m.py());
     loops.set_item("f64", flumesph_core::forces::PAIR_LOOP_F64)?;
