@@ -2,7 +2,6 @@
 their schedules. The Python layer never loops over particles; the core does."""
 from __future__ import annotations
 
-import json
 import math
 import contextlib
 import shutil
@@ -50,7 +49,6 @@ def core_config(case: Case) -> dict[str, Any]:
         "mixing_length": {
             "kappa": case["turbulence.kappa"],
             "lambda": case["turbulence.lambda"],
-            "datum": 0.0,
             "total_depth": depth,
             "depth_source": case["turbulence.depth"],
             "depth_update_interval": case["turbulence.depth_update_interval"],
@@ -80,7 +78,6 @@ def core_config(case: Case) -> dict[str, Any]:
         "density_band": case["numerics.density_band"],
         "gravity": list(case.gravity_vector()),
         "body_force": [case["body_force.x"], case["body_force.y"]],
-        "periodic_length": None,
         "neighbour_skin": case["numerics.neighbour_skin"],
         "threads": case["numerics.threads"],
         "adaptive_threads": case["numerics.adaptive_threads"],
@@ -118,7 +115,7 @@ class Simulation:
 
         self.case = case
         self.estimate = check_fits(case)
-        self._solver = _core.Solver(json.dumps(core_config(case)), json.dumps(core_geometry(case)), case["numerics.wall_layers"], json.dumps(core_initial(case)))
+        self._solver = _core.Solver(core_config(case), core_geometry(case), case["numerics.wall_layers"], core_initial(case))
         self.out = Path(out) if out is not None else None
         self.timeseries = TimeSeries()
         self.status = "created"

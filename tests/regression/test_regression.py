@@ -10,7 +10,10 @@ the commit.
 The tolerance is 1e-9 of each array's largest magnitude: the same build gives the same
 bits, and another CPU's SIMD width or FMA can move the last bits of a sum, which over
 tens of steps stays many orders below 1e-9; a change of any term moves the fields by far
-more (a 0.1 % change of one coefficient moves ρ by ~1e-6 of its scale in one step).
+more (a 0.1 % change of one coefficient moves the outputs by ~1e-3 of their scale).
+Variances and covariances are differences of second moments, E[u²] − E[u]², so their
+rounding floor is set by E[u²], not by their own size: they (and the squares of the RMS
+values) are held to 1e-9 of U², U the largest particle speed.
 """
 import json
 import math
@@ -89,9 +92,13 @@ def test_outputs_match_the_stored_ones(name, tmp_path, request):
     with np.load(stored) as f:
         want = {k.replace("|", "/"): f[k] for k in f.files}
     assert sorted(got) == sorted(want), f"outputs added {sorted(set(got) - set(want))}, gone {sorted(set(want) - set(got))}"
+    speed = float(max(np.max(np.abs(want["particles/u"])), np.max(np.abs(want["particles/v"]))))
     bad = []
     for k in sorted(want):
         a, b = got[k], want[k]
+        second_moment = any(tag in k.rsplit("/", 1)[-1] for tag in ("var", "cov", "rms"))
+        if "rms" in k.rsplit("/", 1)[-1]:
+            a, b = a * a, b * b
         if a.shape != b.shape:
             bad.append(f"{k}: shape {a.shape} against stored {b.shape}")
             continue
@@ -100,6 +107,8 @@ def test_outputs_match_the_stored_ones(name, tmp_path, request):
             bad.append(f"{k}: NaN or inf at other places")
             continue
         scale = float(np.max(np.abs(b[finite]))) if finite.any() else 0.0
+        if second_moment:
+            scale = max(scale, speed * speed)
         err = float(np.max(np.abs(a[finite] - b[finite]))) if finite.any() else 0.0
         if err > RTOL * max(scale, math.ulp(1.0)):
             bad.append(f"{k}: differs by {err:.3g} (scale {scale:.3g})")

@@ -3,9 +3,13 @@
 //! the original would have (same particle order, same neighbour list, same Δt, same lagged
 //! SPS stress, same column-depth bins).
 //!
-//! Format: the magic `FSPHCK01`, then fields in a fixed order, little-endian; arrays are a
-//! u64 length then the elements. A digest of the configuration (its Debug text) guards against
-//! restoring into a solver of a different case.
+//! Format: the magic, then fields in a fixed order, little-endian; arrays are a u64 length
+//! then the elements. The configuration it was written with (JSON, thread settings
+//! normalised) comes first: a restore compares it field by field with the solver's, so a
+//! field added to `SolverConfig` since (read back at its serde default, the value that means
+//! "as before the field existed") does not block a resume, and a real difference is refused
+//! naming the field. Formats 02-04 carry a digest of the configuration's Debug text instead.
+use crate::config::SolverConfig;
 use crate::error::CoreError;
 use crate::neighbours::NeighbourChunk;
 use crate::solver::Solver;
@@ -17,7 +21,9 @@ use crate::Real;
 /// arrays), which the probe's shear stress and the snapshots' ∇·r read, so outputs taken
 /// right after a resume are those of the uninterrupted run. Older formats still read: with
 /// zero shift velocities (02), and with those two observables zero until the next step.
-const MAGIC: &[u8; 8] = b"FSPHCK04";
+/// Format 05 holds the configuration as JSON in place of the digest (same arrays as 04).
+const MAGIC: &[u8; 8] = b"FSPHCK05";
+const MAGIC_04: &[u8; 8] = b"FSPHCK04";
 const MAGIC_03: &[u8; 8] = b"FSPHCK03";
 const MAGIC_02: &[u8; 8] = b"FSPHCK02";
 /// The particle arrays of format 03, in `save_state`'s order.
@@ -98,7 +104,7 @@ fn corrupt(why: &str) -> CoreError {
     CoreError::Checkpoint(format!("the checkpoint is damaged or not a flumesph checkpoint ({why})"))
 }
 
-/// FNV-1a 64 of the configuration's JSON: cheap and stable across runs and machines.
+/// FNV-1a 64 of a configuration's Debug text (formats 02-04).
 fn digest(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf29ce484222325;
     for b in bytes {
@@ -108,20 +114,23 @@ fn digest(bytes: &[u8]) -> u64 {
     h
 }
 
-/// Configuration fields added after checkpoints of this format were first written, each with
-/// the value that means "as before the field existed". A field at that value is left out of
-/// the digested text, so checkpoints of earlier versions still resume when the new option is
-/// not used. Add a field here when it is added to `SolverConfig` with a neutral default.
+/// Formats 02-04: the configuration fields added after their checkpoints were first written,
+/// each with its neutral value, left out of the digested text at that value. Format 05 needs
+/// no such list.
 const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None")];
 
 /// The digested text: the configuration's Debug text with the thread settings normalised and
 /// the `ADDED_FIELDS` that hold their neutral value removed.
 fn config_text(config: &crate::config::SolverConfig) -> String {
-    let mut c = config.clone();
+    // Those versions received the configuration as JSON text, parsed by serde_json's default
+    // (not always correctly rounded) float parser: parse the shortest decimal form the same way.
+    let json = serde_json::to_string(config).expect("a SolverConfig serialises");
+    let mut c: SolverConfig = serde_json::from_str(&json).expect("a SolverConfig reads back");
     c.threads = 0; // the thread count may change between save and restore
     c.adaptive_threads = true;
     // Debug prints every float in its shortest round-trip form, so equal configs give equal text.
-    let mut text = format!("{c:?}");
+    // the fields removed since, at the value they always held
+    let mut text = format!("{c:?}").replacen(", total_depth: ", ", datum: 0.0, total_depth: ", 1);
     for (name, neutral) in ADDED_FIELDS {
         // Debug writes every field but the first as ", name: value"
         text = text.replacen(&format!(", {name}: {neutral},"), ",", 1);
@@ -133,12 +142,60 @@ fn config_digest(solver: &Solver) -> u64 {
     digest(config_text(&solver.config).as_bytes())
 }
 
+/// The configuration as written into a checkpoint: the thread settings, which may change
+/// between save and restore (same bits on any thread count), normalised.
+fn stored_config(config: &SolverConfig) -> serde_json::Value {
+    let mut c = config.clone();
+    c.threads = 0;
+    c.adaptive_threads = true;
+    serde_json::to_value(&c).expect("a SolverConfig serialises")
+}
+
+/// The first field (dotted path) where two configurations differ, with both values.
+fn first_difference(stored: &serde_json::Value, current: &serde_json::Value, path: &str) -> Option<(String, String, String)> {
+    use serde_json::Value;
+    match (stored, current) {
+        (Value::Object(a), Value::Object(b)) => {
+            for (k, vb) in b {
+                let sub = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                match a.get(k) {
+                    Some(va) => {
+                        if let Some(d) = first_difference(va, vb, &sub) {
+                            return Some(d);
+                        }
+                    }
+                    None => return Some((sub, "absent".into(), vb.to_string())),
+                }
+            }
+            a.keys().find(|k| !b.contains_key(*k)).map(|k| (k.clone(), a[k].to_string(), "absent".into()))
+        }
+        _ if stored == current => None,
+        _ => Some((path.to_string(), stored.to_string(), current.to_string())),
+    }
+}
+
+/// Checks a checkpoint's stored configuration (JSON) against the solver's, field by field.
+/// Fields the checkpoint lacks take their serde default, as a case from before they existed.
+fn check_stored_config(json: &[u8], config: &SolverConfig) -> Result<(), CoreError> {
+    let stored: SolverConfig = serde_json::from_slice(json).map_err(|e| {
+        CoreError::Checkpoint(format!(
+            "the checkpoint's solver configuration cannot be read by this version of flumesph ({e})"
+        ))
+    })?;
+    if let Some((field, there, here)) = first_difference(&stored_config(&stored), &stored_config(config), "") {
+        return Err(CoreError::Checkpoint(format!(
+            "the checkpoint was written for a different case: the solver's {field} is {there} there, {here} in this case"
+        )));
+    }
+    Ok(())
+}
+
 impl Solver {
     /// The complete dynamic state as bytes (see the module docs).
     pub fn save_state(&self) -> Vec<u8> {
         let mut w = Writer::default();
         w.0.extend_from_slice(MAGIC);
-        w.u64(config_digest(self));
+        w.bytes(&serde_json::to_vec(&stored_config(&self.config)).expect("a SolverConfig serialises"));
         w.f64(self.time);
         w.u64(self.steps);
         w.f64(self.dt);
@@ -182,7 +239,7 @@ impl Solver {
     pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), CoreError> {
         let mut r = Reader { data: bytes, at: 0 };
         let magic = r.take(8).map_err(|_| corrupt("too short"))?;
-        let n_arrays = if magic == MAGIC {
+        let n_arrays = if magic == MAGIC || magic == MAGIC_04 {
             STATE_ARRAYS + 5
         } else if magic == MAGIC_03 {
             STATE_ARRAYS
@@ -191,7 +248,9 @@ impl Solver {
         } else {
             return Err(corrupt("wrong magic"));
         };
-        if r.u64()? != config_digest(self) {
+        if magic == MAGIC {
+            check_stored_config(r.bytes(usize::MAX / 8)?, &self.config)?;
+        } else if r.u64()? != config_digest(self) {
             return Err(CoreError::Checkpoint(
                 "the checkpoint was written for a different case or by another version of flumesph (the solver configuration differs)".into(),
             ));
@@ -290,12 +349,43 @@ mod tests {
             assert!(!text.contains(name), "{text}");
         }
         let removed: usize = super::ADDED_FIELDS.iter().map(|(name, neutral)| format!(", {name}: {neutral}").len()).sum();
-        assert_eq!(text.len() + removed, full.len());
+        assert_eq!(text.len() + removed, full.len() + ", datum: 0.0".len());
         // a value other than the neutral one is part of the digest
         c.wall_offset = 0.25;
         let moved = super::config_text(&c);
         assert!(moved.contains(", wall_offset: 0.25,"), "{moved}");
         assert_ne!(super::digest(moved.as_bytes()), super::digest(text.as_bytes()));
+    }
+
+    #[test]
+    fn a_field_added_since_the_checkpoint_reads_back_at_its_default_and_a_change_is_named() {
+        let c = crate::config::SolverConfig::with_dx(0.003);
+        let mut stored = super::stored_config(&c);
+        // a checkpoint from before `shifting_continuity` and `precision` existed
+        let map = stored.as_object_mut().unwrap();
+        map.remove("shifting_continuity");
+        map.remove("precision");
+        let json = serde_json::to_vec(&stored).unwrap();
+        assert!(super::check_stored_config(&json, &c).is_ok());
+        // the thread settings may change
+        let mut threads = c.clone();
+        threads.threads = 2;
+        threads.adaptive_threads = false;
+        assert!(super::check_stored_config(&json, &threads).is_ok());
+        // a real difference, also in a nested field, is refused naming the field
+        let mut other = c.clone();
+        other.c0 = 15.0;
+        let e = super::check_stored_config(&json, &other).unwrap_err().to_string();
+        assert!(e.contains("the solver's c0 is 60.0 there, 15.0 in this case"), "{e}");
+        let mut nested = c.clone();
+        nested.mixing_length.kappa = 0.4;
+        let e = super::check_stored_config(&json, &nested).unwrap_err().to_string();
+        assert!(e.contains("mixing_length.kappa is 0.41 there, 0.4 in this case"), "{e}");
+        // a field added since at a non-default value is a difference too
+        let mut cont = c.clone();
+        cont.shifting_continuity = true;
+        let e = super::check_stored_config(&json, &cont).unwrap_err().to_string();
+        assert!(e.contains("shifting_continuity is false there, true"), "{e}");
     }
 
     #[test]

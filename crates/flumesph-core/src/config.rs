@@ -141,9 +141,8 @@ pub enum DepthSource {
 pub struct MixingLengthConfig {
     pub kappa: Real,
     pub lambda: Real,
-    /// Height of the zero-velocity level above the flume bed, m (0: the bed).
-    pub datum: Real,
-    /// Total depth H above the datum used when `depth_source = initial`, m.
+    /// Total depth H above the flume bed (the zero-velocity level) used when
+    /// `depth_source = initial`, m.
     pub total_depth: Real,
     pub depth_source: DepthSource,
     pub depth_update_interval: u32,
@@ -314,7 +313,6 @@ impl SolverConfig {
             mixing_length: MixingLengthConfig {
                 kappa: 0.41,
                 lambda: 0.09,
-                datum: 0.0,
                 total_depth: 0.046,
                 depth_source: DepthSource::Column,
                 depth_update_interval: 10,

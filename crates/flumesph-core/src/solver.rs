@@ -405,11 +405,11 @@ impl Solver {
                         DepthSource::Column if !bins.is_empty() => {
                             let b = (((x[i] - x0) / bw).floor().max(0.0) as usize)
                                 .min(bins.len() - 1);
-                            bins[b] - ml.datum
+                            bins[b]
                         }
                         DepthSource::Column => ml.total_depth,
                     };
-                    mixing_length::nu_t(y[i] - ml.datum, depth, ml.kappa, ml.lambda, s)
+                    mixing_length::nu_t(y[i], depth, ml.kappa, ml.lambda, s)
                 }
                 TurbulenceKind::None => 0.0,
             };

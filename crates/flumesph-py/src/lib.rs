@@ -31,8 +31,9 @@ fn to_py(py: Python<'_>, err: CoreError) -> PyErr {
     }
 }
 
-fn parse<T: serde::de::DeserializeOwned>(what: &str, json: &str) -> PyResult<T> {
-    serde_json::from_str(json).map_err(|e| PyValueError::new_err(format!("invalid {what} JSON for the core: {e}")))
+/// A Python object (dicts, lists, numbers, strings) as a core type, through its serde form.
+fn convert<T: serde::de::DeserializeOwned>(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<T> {
+    pythonize::depythonize(obj).map_err(|e| PyValueError::new_err(format!("invalid {what} for the core: {e}")))
 }
 
 /// A running SPH simulation (the core `Solver`). Built by flumesph.Simulation.
@@ -44,10 +45,10 @@ struct Solver {
 #[pymethods]
 impl Solver {
     #[new]
-    fn new(py: Python<'_>, config_json: &str, geometry_json: &str, wall_layers: usize, initial_json: &str) -> PyResult<Self> {
-        let config: SolverConfig = parse("config", config_json)?;
-        let geometry: GeometrySpec = parse("geometry", geometry_json)?;
-        let initial: InitialVelocity = parse("initial velocity", initial_json)?;
+    fn new(py: Python<'_>, config: &Bound<'_, PyAny>, geometry: &Bound<'_, PyAny>, wall_layers: usize, initial: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let config: SolverConfig = convert("config", config)?;
+        let geometry: GeometrySpec = convert("geometry", geometry)?;
+        let initial: InitialVelocity = convert("initial velocity", initial)?;
         let inner = py.detach(|| CoreSolver::from_geometry(config, &geometry, wall_layers, &initial)).map_err(|e| to_py(py, e))?;
         Ok(Solver { inner })
     }
