@@ -182,7 +182,12 @@ fn check_stored_config(json: &[u8], config: &SolverConfig) -> Result<(), CoreErr
             "the checkpoint's solver configuration cannot be read by this version of flumesph ({e})"
         ))
     })?;
-    if let Some((field, there, here)) = first_difference(&stored_config(&stored), &stored_config(config), "") {
+    // The current configuration takes the same way through JSON text as the stored one did
+    // (serde_json's float parser is not always correctly rounded), so equal configurations
+    // compare equal to the bit.
+    let text = serde_json::to_vec(&stored_config(config)).expect("a SolverConfig serialises");
+    let current: SolverConfig = serde_json::from_slice(&text).expect("a SolverConfig reads back");
+    if let Some((field, there, here)) = first_difference(&stored_config(&stored), &stored_config(&current), "") {
         return Err(CoreError::Checkpoint(format!(
             "the checkpoint was written for a different case: the solver's {field} is {there} there, {here} in this case"
         )));
@@ -367,6 +372,11 @@ mod tests {
         map.remove("precision");
         let json = serde_json::to_vec(&stored).unwrap();
         assert!(super::check_stored_config(&json, &c).is_ok());
+        // a float whose shortest decimal form serde_json's default parser reads 1 ulp off
+        let mut g = c.clone();
+        g.gravity = [9.81 * (0.004f64).atan().sin(), -9.81 * (0.004f64).atan().cos()];
+        let gjson = serde_json::to_vec(&super::stored_config(&g)).unwrap();
+        assert!(super::check_stored_config(&gjson, &g).is_ok());
         // the thread settings may change
         let mut threads = c.clone();
         threads.threads = 2;
