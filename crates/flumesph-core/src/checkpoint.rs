@@ -214,28 +214,28 @@ impl Solver {
             w.f64s(a);
         }
         let rates = self.rates();
-        let rate = |f: &dyn Fn(&crate::forces::Rates) -> Real| -> Vec<Real> { (0..p.len()).map(|i| rates.get(i).map_or(0.0, f)).collect() };
+        let rate = |f: &dyn Fn(&crate::rates::Rates) -> Real| -> Vec<Real> { (0..p.len()).map(|i| rates.get(i).map_or(0.0, f)).collect() };
         for k in 0..4 {
             w.f64s(&rate(&|r| r.grad[k]));
         }
         w.f64s(&rate(&|r| r.div_r));
         w.bytes(&p.kind.iter().map(|k| *k as u8).collect::<Vec<u8>>());
         w.u32s(&p.id);
-        let (list, surface_bins, bin_width, motion_bounds) = self.internals();
-        w.f64(list.radius);
-        w.u64(list.builds);
-        w.f64s(&list.x_built);
-        w.f64s(&list.y_built);
-        w.u64(list.chunks.len() as u64);
-        for c in &list.chunks {
+        let s = self.internals();
+        w.f64(s.list_radius);
+        w.u64(s.list_builds);
+        w.f64s(&s.x_built);
+        w.f64s(&s.y_built);
+        w.u64(s.chunks.len() as u64);
+        for c in &s.chunks {
             w.u64(c.start as u64);
             w.u32s(&c.offsets);
             w.u32s(&c.neighbours);
         }
-        w.f64s(surface_bins);
-        w.f64(bin_width);
-        w.f64(motion_bounds.0);
-        w.f64(motion_bounds.1);
+        w.f64s(&s.column_depths);
+        w.f64(s.column_width);
+        w.f64(s.motion_bounds.0);
+        w.f64(s.motion_bounds.1);
         w.0
     }
 
@@ -332,7 +332,16 @@ impl Solver {
         }
         p.kind = kind;
         p.id = id;
-        self.restore_internals(radius, builds, x_built, y_built, chunks, surface_bins, bin_width, mb);
+        self.restore_internals(crate::solver::Internals {
+            list_radius: radius,
+            list_builds: builds,
+            x_built,
+            y_built,
+            chunks,
+            column_depths: surface_bins,
+            column_width: bin_width,
+            motion_bounds: mb,
+        });
         if let [g0, g1, g2, g3, div_r] = &observables[..] {
             self.restore_observables([g0, g1, g2, g3], div_r);
         }

@@ -19,6 +19,7 @@ pub mod kernel;
 pub mod lane;
 pub mod neighbours;
 pub mod probe;
+pub mod rates;
 pub mod shifting;
 pub mod solver;
 pub mod state;

@@ -4,9 +4,22 @@
 //! the free surface (paper Eq. 22: 2 inside the fluid in 2D, lower where the support is cut).
 use rayon::prelude::*;
 
-use crate::neighbours::FluidSearch;
-use crate::solver::Solver;
+use crate::rates::Rates;
+use crate::kernel::Kernel;
+use crate::neighbours::{FluidSearch, Periodic};
+use crate::state::Particles;
 use crate::Real;
+
+/// What the probe reads: the particles, the velocity gradient of the last evaluation (for
+/// the shear stress), the kernel, the periodicity and ν₀.
+pub struct Fields<'a> {
+    pub particles: &'a Particles,
+    pub rates: &'a [Rates],
+    pub kernel: Kernel,
+    pub periodic: Periodic,
+    /// Kinematic viscosity ν₀, m²/s.
+    pub nu0: Real,
+}
 
 #[derive(Debug, Clone, Default)]
 pub struct ProbeResult {
@@ -23,14 +36,10 @@ pub struct ProbeResult {
     pub div_r: Vec<Real>,
 }
 
-pub fn probe(solver: &Solver, xs: &[Real], ys: &[Real]) -> ProbeResult {
-    let p = &solver.particles;
-    let kernel = *solver.kernel();
-    let periodic = solver.periodic();
+pub fn probe(fields: &Fields, xs: &[Real], ys: &[Real]) -> ProbeResult {
+    let Fields { particles: p, rates, kernel, periodic, nu0 } = *fields;
     let support = kernel.support();
-    let nu0 = solver.config.nu;
-    let rates = solver.rates();
-    let search = FluidSearch::new(p, support, solver.config.periodic_length);
+    let search = FluidSearch::new(p, support, periodic.length);
     let n = xs.len();
     let values: Vec<[Real; 8]> = (0..n)
         .into_par_iter()

@@ -27,7 +27,7 @@
 //! ∇·(ρ v ⊗ u_s)/ρ.
 //! Without the option the shift moves particles without changing their density, so the
 //! spacing drifts away from m/ρ (the slow expansion of docs/validation.md).
-use crate::forces::Rates;
+use crate::rates::Rates;
 use crate::Real;
 
 /// Adds the shift of one fluid particle (velocity (u, v), ∇C = `grad_c`) to its rates, and

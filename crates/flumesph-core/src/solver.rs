@@ -3,7 +3,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::config::{BoundaryKind, DepthSource, FilterKind, IntegratorKind, Precision, SolverConfig, TurbulenceKind};
+use crate::config::{BoundaryKind, FilterKind, IntegratorKind, Precision, SolverConfig, TurbulenceKind};
 use crate::eos::Eos;
 use crate::error::CoreError;
 use crate::forces::{self, NeighbourData, PairParams, Rates};
@@ -13,7 +13,7 @@ use crate::integrator::verlet;
 use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
-use crate::turbulence::{mixing_length, sps_stress};
+use crate::turbulence::closure::{Closure, ColumnDepths};
 use crate::threads::Threads;
 use crate::{filter, timestep, Real};
 
@@ -105,8 +105,8 @@ pub struct Solver {
     rates: Vec<Rates>,
     saved: Saved,
     filtered: Vec<Real>,
-    surface_bins: Vec<Real>,
-    bin_width: Real,
+    closure: Closure,
+    depths: ColumnDepths,
     bounds: Bounds,
     /// (max fluid speed, max fluid acceleration) at the last Δt pass.
     motion_bounds: (Real, Real),
@@ -192,7 +192,8 @@ impl Solver {
                 Real::NEG_INFINITY
             },
         };
-        let bin_width = config.support();
+        let closure = Closure::new(&config);
+        let depths = ColumnDepths::new(config.support());
         let mut solver = Solver {
             config,
             particles,
@@ -211,8 +212,8 @@ impl Solver {
             rates: Vec::new(),
             saved: Saved::default(),
             filtered: Vec::new(),
-            surface_bins: Vec::new(),
-            bin_width,
+            closure,
+            depths,
             bounds,
             motion_bounds: (0.0, 0.0),
             viscous_dt: Real::INFINITY,
@@ -296,44 +297,11 @@ impl Solver {
     }
 
     fn update_column_surface(&mut self) {
-        if self.config.turbulence != TurbulenceKind::MixingLength
-            || self.config.mixing_length.depth_source != DepthSource::Column
-        {
+        if !self.closure.uses_column_depths() {
             return;
         }
-        let (x0, nbins) = match self.periodic.length {
-            Some(l) => (0.0, ((l / self.bin_width).floor() as usize).max(1)),
-            None => {
-                let (a, b) = self
-                    .particles
-                    .x
-                    .iter()
-                    .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &x| {
-                        (a.min(x), b.max(x))
-                    });
-                (a, (((b - a) / self.bin_width).floor() as usize + 1).max(1))
-            }
-        };
-        if let Some(l) = self.periodic.length {
-            self.bin_width = l / nbins as Real;
-        }
-        let fluid: Vec<bool> = self
-            .particles
-            .kind
-            .iter()
-            .map(|k| *k == ParticleKind::Fluid)
-            .collect();
-        mixing_length::column_surface(
-            &self.particles.x,
-            &self.particles.y,
-            &fluid,
-            self.bin_width,
-            x0,
-            nbins,
-            self.periodic.length.is_some(),
-            0.5 * self.config.row_spacing.unwrap_or(self.config.dx),
-            &mut self.surface_bins,
-        );
+        let half_dy = 0.5 * self.config.row_spacing.unwrap_or(self.config.dx);
+        self.depths.update(&self.particles, self.periodic.length, half_dy);
     }
 
     /// Packs the state and evaluates all rates; in the same pass, the SPS stress that the
@@ -349,83 +317,29 @@ impl Solver {
         } else {
             forces::pack(&self.particles, &self.eos, &mut self.data);
         }
-        let model = self.config.turbulence;
-        if model == TurbulenceKind::None {
-            if mixed {
-                forces::evaluate(&self.params, &self.list, &self.data32, &mut self.rates);
-            } else {
-                forces::evaluate(&self.params, &self.list, &self.data[..], &mut self.rates);
-            }
-            self.keep_shift();
-            self.times.forces += t.elapsed().as_secs_f64();
-            return;
-        }
-        let c = &self.config;
-        let (cs, ci, delta) = (c.smagorinsky_cs, c.sps_ci, c.sps_delta);
-        let ml = c.mixing_length;
-        let (bins, bw, periodic) = (
-            &self.surface_bins,
-            self.bin_width,
-            self.periodic.length.is_some(),
-        );
-        // Origin of the column-depth bins: only the mixing length with column depths in a
-        // closed (non-periodic) domain needs it, so only that case pays for the pass.
-        let x0 = if periodic || model != TurbulenceKind::MixingLength || ml.depth_source != DepthSource::Column {
-            0.0
-        } else {
-            self.particles
-                .x
-                .iter()
-                .cloned()
-                .fold(Real::INFINITY, Real::min)
-        };
-        let Particles {
-            x,
-            y,
-            rho,
-            kind,
-            tau_xx,
-            tau_xy,
-            tau_yy,
-            nu_t,
-            ..
-        } = &mut self.particles;
-        let (x, y, rho, kind) = (&*x, &*y, &*rho, &*kind);
-        let sps = |i: usize, r: &Rates| -> Option<[Real; 4]> {
-            if kind[i] != ParticleKind::Fluid {
-                return None;
-            }
-            let g = &r.grad;
-            let s = sps_stress::strain_rate_magnitude(g);
-            let nut = match model {
-                TurbulenceKind::Smagorinsky => sps_stress::smagorinsky_nu_t(cs, delta, s),
-                TurbulenceKind::MixingLength => {
-                    let depth = match ml.depth_source {
-                        DepthSource::Initial => ml.total_depth,
-                        DepthSource::Column if !bins.is_empty() => {
-                            let b = (((x[i] - x0) / bw).floor().max(0.0) as usize)
-                                .min(bins.len() - 1);
-                            bins[b]
-                        }
-                        DepthSource::Column => ml.total_depth,
-                    };
-                    mixing_length::nu_t(y[i], depth, ml.kappa, ml.lambda, s)
+        // The pair loop on the data of the configured precision: one body for both.
+        macro_rules! with_pair_data {
+            (|$data:ident| $body:expr) => {
+                if mixed {
+                    let $data = &self.data32;
+                    $body
+                } else {
+                    let $data = &self.data[..];
+                    $body
                 }
-                TurbulenceKind::None => 0.0,
             };
-            let (sxx, sxy, syy) = sps_stress::stress(g, rho[i], nut, ci, delta);
-            Some([sxx, sxy, syy, nut])
-        };
-        let fields = forces::PostFields {
-            tau_xx,
-            tau_xy,
-            tau_yy,
-            nu_t,
-        };
-        if mixed {
-            forces::evaluate_then(&self.params, &self.list, &self.data32, &mut self.rates, fields, sps);
+        }
+        if self.closure.model == TurbulenceKind::None {
+            with_pair_data!(|data| forces::evaluate(&self.params, &self.list, data, &mut self.rates));
         } else {
-            forces::evaluate_then(&self.params, &self.list, &self.data[..], &mut self.rates, fields, sps);
+            let (closure, depths) = (&self.closure, &self.depths);
+            let Particles { x, y, rho, kind, tau_xx, tau_xy, tau_yy, nu_t, .. } = &mut self.particles;
+            let (x, y, rho, kind) = (&*x, &*y, &*rho, &*kind);
+            let sps = |i: usize, r: &Rates| -> Option<[Real; 4]> {
+                (kind[i] == ParticleKind::Fluid).then(|| closure.stress(depths, x[i], y[i], rho[i], &r.grad))
+            };
+            let fields = forces::PostFields { tau_xx, tau_xy, tau_yy, nu_t };
+            with_pair_data!(|data| forces::evaluate_then(&self.params, &self.list, data, &mut self.rates, fields, sps));
         }
         self.keep_shift();
         self.times.forces += t.elapsed().as_secs_f64();
@@ -565,10 +479,7 @@ impl Solver {
 
     fn step_inner(&mut self) -> Result<(), CoreError> {
         self.maybe_rebuild();
-        let c = &self.config;
-        if c.turbulence == TurbulenceKind::MixingLength
-            && self.steps % c.mixing_length.depth_update_interval as u64 == 0
-        {
+        if self.closure.model == TurbulenceKind::MixingLength && self.steps % self.closure.depth_update_interval() as u64 == 0 {
             self.update_column_surface();
         }
         let dt = self.dt;
@@ -772,34 +683,37 @@ impl Solver {
 
     /// Shepard-interpolated fields at points (see probe.rs).
     pub fn probe(&self, xs: &[Real], ys: &[Real]) -> crate::probe::ProbeResult {
-        self.pool.active_pool().install(|| crate::probe::probe(self, xs, ys))
+        let fields = crate::probe::Fields { particles: &self.particles, rates: &self.rates, kernel: self.kernel, periodic: self.periodic, nu0: self.config.nu };
+        self.pool.active_pool().install(|| crate::probe::probe(&fields, xs, ys))
     }
 
-    /// Internals saved by checkpoint.rs.
-    pub(crate) fn internals(&self) -> (&NeighbourList, &[Real], Real, (Real, Real)) {
-        (&self.list, &self.surface_bins, self.bin_width, self.motion_bounds)
+    /// What a checkpoint holds besides the particles (checkpoint.rs).
+    pub(crate) fn internals(&self) -> Internals {
+        Internals {
+            list_radius: self.list.radius,
+            list_builds: self.list.builds,
+            x_built: self.list.x_built.clone(),
+            y_built: self.list.y_built.clone(),
+            chunks: self.list.chunks.clone(),
+            column_depths: self.depths.bins.clone(),
+            column_width: self.depths.width,
+            motion_bounds: self.motion_bounds,
+        }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn restore_internals(
-        &mut self,
-        radius: Real,
-        builds: u64,
-        x_built: Vec<Real>,
-        y_built: Vec<Real>,
-        chunks: Vec<crate::neighbours::NeighbourChunk>,
-        surface_bins: Vec<Real>,
-        bin_width: Real,
-        motion_bounds: (Real, Real),
-    ) {
-        self.list.radius = radius;
-        self.list.builds = builds;
-        self.list.x_built = x_built;
-        self.list.y_built = y_built;
-        self.list.chunks = chunks;
-        self.surface_bins = surface_bins;
-        self.bin_width = bin_width;
-        self.motion_bounds = motion_bounds;
+    pub(crate) fn restore_internals(&mut self, saved: Internals) {
+        self.list.radius = saved.list_radius;
+        self.list.builds = saved.list_builds;
+        self.list.x_built = saved.x_built;
+        self.list.y_built = saved.y_built;
+        self.list.chunks = saved.chunks;
+        self.depths.bins = saved.column_depths;
+        self.depths.width = saved.column_width;
+        if self.periodic.length.is_none() && !self.depths.bins.is_empty() {
+            // the bins start at the lowest particle x, a wall's, which does not move
+            self.depths.x0 = self.particles.x.iter().cloned().fold(Real::INFINITY, Real::min);
+        }
+        self.motion_bounds = saved.motion_bounds;
         // The rates of the last evaluation are not part of the state: every step starts
         // with an evaluation. Keep the buffer sized.
         self.rates.resize(self.particles.len(), Rates::default());
@@ -814,7 +728,19 @@ impl Solver {
         }
     }
 
-    pub(crate) fn periodic(&self) -> Periodic {
-        self.periodic
-    }
+}
+
+/// The neighbour list and the bookkeeping a checkpoint saves with the particles (the
+/// list's grid and scratch are rebuilt from the case).
+pub(crate) struct Internals {
+    pub list_radius: Real,
+    pub list_builds: u64,
+    /// Positions when the list was built, m.
+    pub x_built: Vec<Real>,
+    pub y_built: Vec<Real>,
+    pub chunks: Vec<crate::neighbours::NeighbourChunk>,
+    pub column_depths: Vec<Real>,
+    pub column_width: Real,
+    /// (max fluid speed, max fluid acceleration) at the last Δt pass.
+    pub motion_bounds: (Real, Real),
 }

@@ -362,7 +362,7 @@ fn restored_checkpoint_case(integrator: IntegratorKind, shift_continuity: bool) 
     // probe's shear stress takes the last evaluation's velocity gradient, the particles' ∇·r
     // its divergence (with them zero the resumed run's first stress profile differed)
     let (xs, ys): (Vec<Real>, Vec<Real>) = (0..12).map(|k| (0.003 * k as Real + 0.001, 0.002 + 0.001 * k as Real)).unzip();
-    let (pa, pb) = (flumesph_core::probe::probe(&a, &xs, &ys), flumesph_core::probe::probe(&b, &xs, &ys));
+    let (pa, pb) = (a.probe(&xs, &ys), b.probe(&xs, &ys));
     assert_eq!(pa.tau_xy, pb.tau_xy);
     assert!(pa.tau_xy.iter().any(|t| *t != 0.0));
     let div = |s: &Solver| s.rates().iter().map(|r| r.div_r).collect::<Vec<Real>>();

@@ -15,6 +15,7 @@
 //! a ↔ b and r_ab → −r_ab), which is what conserves momentum.
 pub mod mixed;
 
+pub use crate::rates::Rates;
 use rayon::prelude::*;
 
 use crate::config::{DiffusionKind, SolverConfig, TurbulenceKind, ViscosityKind};
@@ -54,25 +55,6 @@ pub struct NeighbourData {
     /// Shift velocity of the last evaluation (numerics.shifting_continuity; zero otherwise).
     pub su: Real,
     pub sv: Real,
-}
-
-/// Rates and diagnostics of one evaluation, per particle.
-#[derive(Debug, Clone, Copy, Default)]
-#[repr(C)]
-pub struct Rates {
-    pub ax: Real,
-    pub ay: Real,
-    pub drho: Real,
-    /// dr/dt (velocity + XSPH correction).
-    pub vx: Real,
-    pub vy: Real,
-    /// [∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y].
-    pub grad: [Real; 4],
-    /// ∇·r = −Σ_b (m_b/ρ_b) r_ab·∇_a W_ab (2 inside the fluid in 2D).
-    pub div_r: Real,
-    pub mu_max: Real,
-    /// The particle-shifting velocity u_s included in (vx, vy) (shifting.rs).
-    pub shift: [Real; 2],
 }
 
 /// Fills the packed neighbour data from the state (P already from the EOS).

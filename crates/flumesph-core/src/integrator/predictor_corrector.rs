@@ -5,7 +5,7 @@
 //! The pressure P(ρ) of the EOS is updated in the same pass.
 use super::Update;
 use crate::eos::Eos;
-use crate::forces::Rates;
+use crate::rates::Rates;
 use crate::neighbours::Periodic;
 use crate::state::Particles;
 use crate::Real;

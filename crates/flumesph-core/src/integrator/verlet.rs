@@ -9,7 +9,7 @@
 //! the current one. Wall particles update ρ only (clamped to ρ ≥ ρ₀).
 use super::Update;
 use crate::eos::Eos;
-use crate::forces::Rates;
+use crate::rates::Rates;
 use crate::neighbours::Periodic;
 use crate::state::Particles;
 use crate::Real;
