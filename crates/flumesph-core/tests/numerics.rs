@@ -1,0 +1,280 @@
+//! The numerics options against their references: mixed precision against f64, Verlet
+//! against the predictor-corrector, and the particle shift.
+use flumesph_core::config::{DiffusionKind, IntegratorKind, KernelKind, TurbulenceKind};
+use flumesph_core::forces::{self, PairParams};
+use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
+use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
+
+mod common;
+use common::*;
+mod pair_reference;
+
+/// rms over particles of one rate field.
+fn rms(v: impl Iterator<Item = Real>) -> Real {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+    (s / n.max(1) as Real).sqrt()
+}
+
+#[test]
+fn mixed_precision_matches_the_f64_reference() {
+    // The f32 pair loop against the f64 one on the same state and list, for both
+    // kernels, a closed patch far from the origin (x ≈ 0.15 m, where f32(x) alone would
+    // lose 1e-5 of Δx) and a 0.2 m periodic strip whose pairs wrap. Inputs rounded to
+    // f32 (2⁻²⁴ ≈ 6e-8 relative) in sums of ~30 terms: errors of a few 1e-7 of the
+    // field's rms per particle, observed up to 1.2e-6 (printed with --nocapture);
+    // asserted at 1e-5. A hi-only f32 position would give ~1e-5 on its own.
+    let dx = 5.0e-3;
+    for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+        for periodic in [false, true] {
+            let mut c = config_all_terms(dx, kind);
+            c.gravity = [0.03, -9.81];
+            let (nx, ny) = if periodic { (40, 6) } else { (12, 10) };
+            let mut p = random_patch(nx, ny, dx, 11);
+            if periodic {
+                c.periodic_length = Some(nx as Real * dx);
+            } else {
+                for x in p.x.iter_mut() {
+                    *x += 0.15;
+                }
+            }
+            let mut s = Solver::new(c.clone(), p).unwrap();
+            for _ in 0..5 {
+                s.step().unwrap();
+            }
+            let params = PairParams::new(&s.config, *s.kernel());
+            let mut p = s.particles.clone();
+            let mut list = flumesph_core::neighbours::NeighbourList::default();
+            list.rebuild(&mut p, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: c.periodic_length });
+            let mut d64 = Vec::new();
+            forces::pack(&p, s.eos(), &mut d64);
+            let mut d32 = forces::mixed::MixedData::default();
+            forces::mixed::pack(&p, s.eos(), &mut d32);
+            // As configured (laminar + SPS + diffusion), and with artificial viscosity and
+            // the tensile correction in place of the laminar term.
+            let mut pa = params;
+            (pa.laminar, pa.artificial_alpha, pa.tensile) = (false, 0.1, true);
+            let mut r32 = Vec::new();
+            for (terms, pv) in [("laminar", params), ("artificial+tensile", pa)] {
+                let (mut r64, mut r8) = (Vec::new(), Vec::new());
+                forces::evaluate(&pv, &list, &d64[..], &mut r64);
+                forces::evaluate(&pv, &list, &d32, &mut r32);
+                // The portable 8-lane loop too (and the AVX2 one where the build has AVX2),
+                // whichever `evaluate` picked.
+                forces::evaluate_with(&pv, &list, &d32, forces::mixed::lanes8_fn(&pv), &mut r8);
+                #[allow(unused_mut)]
+                let mut loops = vec![("fluid_fn", &r32), ("lanes8", &r8)];
+                #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+                let mut rv = Vec::new();
+                #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+                {
+                    forces::evaluate_with(&pv, &list, &d32, forces::mixed::wide8_fn(&pv), &mut rv);
+                    loops.push(("wide8", &rv));
+                }
+                let fields: [(&str, fn(&forces::Rates) -> Real); 8] = [
+                    ("ax", |r| r.ax),
+                    ("ay", |r| r.ay),
+                    ("drho", |r| r.drho),
+                    ("du/dx", |r| r.grad[0]),
+                    ("du/dy", |r| r.grad[1]),
+                    ("dv/dy", |r| r.grad[3]),
+                    ("div_r", |r| r.div_r),
+                    ("mu_max", |r| r.mu_max),
+                ];
+                for (name, get) in fields {
+                    let scale = rms(r64.iter().map(get));
+                    assert!(scale > 0.0, "{name}: zero field");
+                    for &(lanes, r) in &loops {
+                        let worst = r64.iter().zip(r).map(|(a, b)| (get(a) - get(b)).abs()).fold(0.0, Real::max) / scale;
+                        eprintln!("{kind:?} periodic={periodic} {terms} {lanes} {name}: max error {worst:.2e} of rms");
+                        assert!(worst < 1e-5, "{kind:?} periodic={periodic} {terms} {lanes} {name}: max error {worst:.2e} of rms");
+                    }
+                }
+            }
+            // dr/dt stays the f64 velocity exactly (no XSPH, no shifting here).
+            for (k, r) in r32.iter().enumerate() {
+                if p.kind[k] == ParticleKind::Fluid {
+                    assert_eq!(r.vx, p.u[k]);
+                }
+            }
+            // With particle shifting, its velocity (dr/dt − v) and the velocity correction
+            // follow the f64 loop to the same accuracy.
+            let mut ps = params;
+            ps.shift_ah = 2.0 * c.h;
+            let (mut s64, mut s32) = (Vec::new(), Vec::new());
+            forces::evaluate(&ps, &list, &d64[..], &mut s64);
+            forces::evaluate(&ps, &list, &d32, &mut s32);
+            let shifted = s64.iter().zip(&p.u).filter(|(r, u)| r.vx != **u).count();
+            assert!(shifted > p.len() / 4, "only {shifted} of {} particles shifted", p.len());
+            let fields: [(&str, fn(&forces::Rates) -> Real); 2] = [("vy", |r| r.vy), ("ax", |r| r.ax)];
+            for (name, get) in fields {
+                let scale = rms(s64.iter().map(get));
+                let worst = s64.iter().zip(&s32).map(|(a, b)| (get(a) - get(b)).abs()).fold(0.0, Real::max) / scale;
+                eprintln!("{kind:?} periodic={periodic} shifted {name}: max error {worst:.2e} of rms");
+                assert!(worst < 1e-5, "{kind:?} periodic={periodic} shifted {name}: max error {worst:.2e} of rms");
+            }
+            let dvx = s64.iter().zip(&s32).zip(&p.u).map(|((a, b), u)| ((a.vx - u) - (b.vx - u)).abs()).fold(0.0, Real::max);
+            let sx = rms(s64.iter().zip(&p.u).map(|(a, u)| a.vx - u));
+            assert!(dvx < 1e-5 * sx, "shift vx: {dvx:.2e} of rms {sx:.2e}");
+        }
+    }
+}
+
+#[test]
+fn verlet_follows_the_predictor_corrector_on_a_flume() {
+    // An inertia-dominated flume (c₀ = 60 m/s, ν = 10⁻⁶): both schemes are second order in
+    // Δt and take the same Δt here, so over 400 steps (≈ 4 ms) the states may differ by
+    // O(Δt²) per unit time. Measured: max |Δu| = 2.9e-7 m/s (1.5e-6 of U), mean u equal to
+    // 2.5e-8 m/s. Asserted: 1e-5 and 1e-6 m/s (a dropped, doubled or mis-timed term misses
+    // by more than 1e-4).
+    let mut runs = Vec::new();
+    for integrator in [IntegratorKind::PredictorCorrector, IntegratorKind::Verlet] {
+        let mut c = SolverConfig::with_dx(0.002);
+        c.threads = 1;
+        c.integrator = integrator;
+        c.gravity = [0.04, -9.81];
+        let spec = GeometrySpec::Flume { length: 0.04, depth: 0.02 };
+        let mut s = Solver::from_geometry(c, &spec, 2, &InitialVelocity::Uniform { u: 0.2 }).unwrap();
+        for _ in 0..400 {
+            s.step().unwrap();
+        }
+        runs.push(s);
+    }
+    let (pc, vt) = (&runs[0], &runs[1]);
+    assert_eq!(pc.particles.id, vt.particles.id);
+    let du = pc.particles.u.iter().zip(&vt.particles.u).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+    let mean = |s: &Solver| s.particles.u.iter().sum::<Real>() / s.particles.len() as Real;
+    eprintln!("max |du| = {du:.3e} m/s, mean u {} vs {}", mean(pc), mean(vt));
+    assert!(du < 1e-5, "max |du| = {du}");
+    assert!((mean(pc) - mean(vt)).abs() < 1e-6, "{} vs {}", mean(pc), mean(vt));
+}
+
+/// Standard deviation of the nearest-neighbour distance (in Δx) of the particles whose
+/// whole support lies inside the patch (x periodic with period `period`, y in [y_lo, y_hi]).
+fn nearest_neighbour_spread(p: &Particles, dx: Real, period: Real, y_lo: Real, y_hi: Real) -> Real {
+    let n = p.len();
+    let mut d = Vec::new();
+    for a in 0..n {
+        if p.y[a] < y_lo || p.y[a] > y_hi {
+            continue;
+        }
+        let mut best = Real::INFINITY;
+        for b in 0..n {
+            if a != b {
+                let mut ddx = (p.x[a] - p.x[b]).abs();
+                ddx = ddx.min(period - ddx);
+                best = best.min(ddx.hypot(p.y[a] - p.y[b]));
+            }
+        }
+        d.push(best / dx);
+    }
+    let mean = d.iter().sum::<Real>() / d.len() as Real;
+    (d.iter().map(|x| (x - mean).powi(2)).sum::<Real>() / d.len() as Real).sqrt()
+}
+
+#[test]
+fn shifting_restores_a_disordered_patch() {
+    // A periodic strip, 16 rows deep with free surfaces above and below, no gravity, moving
+    // at a uniform 0.2 m/s (the shift scales with |v|), the lattice jittered by ±0.4 Δx, at
+    // ρ₀ (no pressure to rearrange it). Without shifting the patch just translates; particle
+    // shifting (A = 2) moves the particles down ∇C towards a uniform distribution. Measured
+    // over 1500 steps (17 ms): the spread of the nearest-neighbour distance in the interior
+    // stays 0.177 Δx without and falls to 0.057 Δx with shifting (0.101 after 400 steps).
+    // Asserted: with shifting below half of without.
+    let dx = 1.0e-3;
+    let (nx, ny) = (24, 16);
+    let mut spread = Vec::new();
+    for a in [0.0, 2.0] {
+        let mut c = SolverConfig::with_dx(dx);
+        c.kernel = KernelKind::WendlandC2;
+        c.tensile_correction = false;
+        c.gravity = [0.0, 0.0];
+        c.c0 = 20.0;
+        c.threads = 1;
+        c.periodic_length = Some(nx as Real * dx);
+        c.shifting = a;
+        // A jitter this strong scatters ∇·r in the interior, and with the default surface
+        // threshold 1.9 part of the interior is not shifted at first (the assertion below
+        // failed with it); this test is about the shift, not the threshold
+        c.shifting_surface = 1.5;
+        let mut rng = Lcg(5);
+        let mut p = Particles::default();
+        for j in 0..ny {
+            for i in 0..nx {
+                let x = (i as Real + 0.5 + 0.8 * (rng.next() - 0.5)) * dx;
+                let y = (j as Real + 0.5 + 0.8 * (rng.next() - 0.5)) * dx;
+                p.push(x.rem_euclid(nx as Real * dx), y, 0.2, 0.0, 1000.0, 1000.0 * dx * dx, ParticleKind::Fluid);
+            }
+        }
+        let before = nearest_neighbour_spread(&p, dx, nx as Real * dx, 4.0 * dx, (ny as Real - 4.0) * dx);
+        let mut s = Solver::new(c, p).unwrap();
+        for _ in 0..1500 {
+            s.step().unwrap();
+        }
+        let after = nearest_neighbour_spread(&s.particles, dx, nx as Real * dx, 4.0 * dx, (ny as Real - 4.0) * dx);
+        eprintln!("A = {a}: nearest-neighbour spread {before:.3} → {after:.3} Δx after {:.2e} s", s.time);
+        spread.push(after);
+    }
+    assert!(spread[1] < 0.5 * spread[0], "spread with shifting {} vs without {}", spread[1], spread[0]);
+}
+#[test]
+fn the_shift_in_the_continuity_sum_is_minus_rho_times_its_divergence() {
+    // numerics.shifting_continuity: dρ_a/dt += Σ_b m_b (u_s,a − u_s,b)·∇_a W_ab, the SPH form
+    // of −ρ ∇·u_s. On a regular lattice at rest (ρ₀, no pressure gradient, so the material
+    // terms vanish) with a prescribed shift field u_s = (α x, β y), ∇·u_s = α + β, so every
+    // interior particle must get dρ/dt = −ρ₀ (α + β). Measured: within 0.3 % (the lattice
+    // sum of r_ab ∂W/∂r V_b, Wendland C2 at h = 1.5 Δx); asserted within 1 %. The optimised
+    // list loop and the O(N²) reference must agree to 1e-12, and without the option the term
+    // must be absent (dρ/dt = 0).
+    let dx = 1.0e-3;
+    let (alpha, beta) = (3.0, -1.0);
+    for on in [true, false] {
+        let mut c = config_all_terms(dx, KernelKind::WendlandC2);
+        c.shifting = 2.0;
+        c.shifting_continuity = on;
+        c.turbulence = TurbulenceKind::None;
+        c.density_diffusion = DiffusionKind::None;
+        let mut p = Particles::default();
+        let n = 16;
+        for j in 0..n {
+            for i in 0..n {
+                let (x, y) = ((i as Real + 0.5) * dx, (j as Real + 0.5) * dx);
+                p.push(x, y, 0.0, 0.0, 1000.0, 1000.0 * dx * dx, ParticleKind::Fluid);
+            }
+        }
+        // set after construction: the solver's first evaluation keeps its own shift (zero at rest)
+        let mut s = Solver::new(c.clone(), p).unwrap();
+        let p = &mut s.particles;
+        for k in 0..p.len() {
+            p.shift_u[k] = alpha * p.x[k];
+            p.shift_v[k] = beta * p.y[k];
+        }
+        let params = PairParams::new(&s.config, *s.kernel());
+        assert_eq!(params.shift_continuity, on);
+        let mut data = Vec::new();
+        forces::pack(&s.particles, s.eos(), &mut data);
+        let reference = pair_reference::evaluate(&params, dx, &data);
+        let mut list = flumesph_core::neighbours::NeighbourList::default();
+        let mut q = s.particles.clone();
+        list.rebuild(&mut q, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: None });
+        let mut data2 = Vec::new();
+        forces::pack(&q, s.eos(), &mut data2);
+        let mut rates = Vec::new();
+        forces::evaluate(&params, &list, &data2[..], &mut rates);
+        let pos: std::collections::BTreeMap<u32, usize> = s.particles.id.iter().enumerate().map(|(k, &id)| (id, k)).collect();
+        let (mut interior, mut worst) = (0, 0.0 as Real);
+        for (k, r) in rates.iter().enumerate() {
+            let id = pos[&q.id[k]];
+            assert!((r.drho - reference[id].drho).abs() <= 1e-12 * (1.0 + r.drho.abs()), "{} vs {}", r.drho, reference[id].drho);
+            let margin = 3.5 * dx; // beyond the support 2h = 3 Δx from the edges
+            let inside = q.x[k] > margin && q.x[k] < n as Real * dx - margin && q.y[k] > margin && q.y[k] < n as Real * dx - margin;
+            if inside {
+                interior += 1;
+                let expect = if on { -1000.0 * (alpha + beta) } else { 0.0 };
+                worst = worst.max((r.drho - expect).abs() / (1000.0 * (alpha + beta)));
+                assert!((r.drho - expect).abs() <= 0.01 * 1000.0 * (alpha + beta), "on={on}: dρ/dt {} vs {expect}", r.drho);
+            }
+        }
+        eprintln!("shifting_continuity={on}: {interior} interior particles, worst error {:.2e} of ρ₀|∇·u_s|", worst);
+        assert!(interior >= 64, "{interior}");
+    }
+}
