@@ -4,7 +4,7 @@
 
 Each directory needs case.toml, summary.json and profiles.csv (a finished run, or the small
 outputs that reference-runs/defaults.sh keeps). Runs whose summary lacks the still-water σ
-floor (finished before it was added) get it computed here (10-30 s each)."""
+floor get it computed here (10-30 s each)."""
 import sys
 from pathlib import Path
 

@@ -41,7 +41,7 @@ one() {  # one N | one N-60s: condition N to its end, or to 60 s of flow (resumi
 
 queue() { for n in "$@"; do one "$n" || return; done; }
 
-keep() {  # copy what the table and the next session need
+keep() {  # copy what the table needs and what a later `start` resumes from
   for dir in "$RUNS"/condition-*; do
     [ -d "$dir" ] || continue
     local to=$KEEP/$(basename "$dir")

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The 1.5 mm paper-protocol reference of issue 5, target 2, run across sessions.
+# The 1.5 mm paper-protocol reference of issue 5, target 2: a run of many hours, stopped and
+# resumed from committed checkpoints.
 #
 # Condition 1 at the paper's Δx = 1.5 mm with the paper's protocol (uniform start at Table 1's
 # 0.28 m/s, predictor-corrector, c0 = 60 m/s, f64, 120 s, statistics over 90-120 s) and the
@@ -17,8 +18,9 @@
 #   reference-runs/ref15.sh status   simulated time and step of the newest checkpoint
 #   reference-runs/ref15.sh paused CMD ...   run CMD with the reference stopped (SIGSTOP), for timings
 #
-# The run goes on in the background (setsid) and logs to runs/ref15.log; a session lasts
-# 3 h, so every session that continues it ends with `stop` and a commit of reference-runs/ref15.
+# The run goes on in the background (setsid) and logs to runs/ref15.log; it outlasts the
+# time one machine is held, so each stretch of it ends with `stop` and a commit of
+# reference-runs/ref15, from which `resume` continues.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RUN=runs/ref15

@@ -10,8 +10,8 @@ work on a shared machine: the usual convention for throughput), and
 `Simulation.advance_to`, the path `flumesph run` takes (a time target, and the 100 ms slices
 between signal checks that the thread pool's measurements must survive). It should sit
 within the spread of the rest. A large gap means that runs lose time the bench's
-`step(n)` does not see: that is how the stuck trials of the adaptive pool were missed
-(docs/performance.md)."""
+`step(n)` does not see, such as thread-pool trials that never complete under those slices
+(docs/performance.md, "How it is measured")."""
 from __future__ import annotations
 
 import os

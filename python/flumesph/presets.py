@@ -134,8 +134,8 @@ def condition(n: int) -> Preset:
         {
             # From the column profile, the flow is within a few per cent of its steady state
             # at once and relaxes on T = U/(2 g S₀): window T to 2.5T (condition 1's 9 s job
-            # over 0.8T-2.3T agreed with a 120 s run within 0.33 % in U, docs/validation.md).
-            # c₀ = 15 m/s gave the U of c₀ = 60 within 0.05 % with these numerics
+            # over 0.8T-2.3T agrees with a 120 s run within 0.33 % in U, docs/validation.md).
+            # c₀ = 15 m/s gives the U of c₀ = 60 within 0.05 % with these numerics
             # (docs/performance.md).
             "validated": {"fluid": {"sound_speed": 15.0}, "initial": {"velocity": "column"}, "time": {"t_end": "auto"}},
             "sphysics": {

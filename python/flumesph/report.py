@@ -335,7 +335,7 @@ def headline(run: Run) -> list[str]:
 
 
 def _with_still_sigma(run: Run) -> None:
-    """Runs that finished before the still-tank floor was in the summary get it here."""
+    """A summary that has the gauges' σ but not its still-tank floor gets the floor here."""
     s = run.summary
     if s.get("surface_sigma_mm") is not None and s.get("surface_sigma_still_tank_mm") is None and run.gauges() is not None:
         from .simulation import still_tank_sigma

@@ -1,4 +1,4 @@
-"""The reference runs kept across sessions (reference-runs/README.md): the 1.5 mm
+"""The reference runs kept in the repository (reference-runs/README.md): the 1.5 mm
 paper-protocol run of issue 5's target 2 took 10.5 h over five sessions. It has finished, and
 its small outputs are kept. These checks keep it usable as a reference: its case is the
 paper's protocol, and the fast job it is compared with differs from it in the levers of

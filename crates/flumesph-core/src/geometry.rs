@@ -378,7 +378,7 @@ mod tests {
         for (a, b) in on_line.iter().zip(&lower) {
             assert!((b - (a - 0.25 * dx)).abs() < 1e-12, "{a} {b}");
         }
-        // the top layer's strip, Δx/2 high, now ends on the wall line y = 0
+        // with the offset, the top layer's strip, Δx/2 high, ends on the wall line y = 0
         assert!((lower[5] + 0.25 * dx).abs() < 1e-12);
         // a channel's lid moves out by the same amount
         let channel = GeometrySpec::Channel { length: 0.03, height: 0.012 };

@@ -9,10 +9,10 @@
 //! momentum across the shear on its own. Near the free surface ∇C points into the fluid
 //! and the shift would push particles out: particles with ∇·r below `surface` (2 inside
 //! the fluid in 2D, ≈ 1 at the surface) are not shifted (DualSPHysics' ShiftTFS). Default
-//! 1.9, not DualSPHysics' 1.5: in a 30 s flume run (condition 1, 3 mm) 1.5 let the rows just
-//! below the surface push into it and the surface rose by 6.5 mm; 1.9 leaves the band whose
-//! kernel the surface truncates unshifted, and the surface held (docs/numerics.md).
-//! A = 0 (the default and the paper's) leaves everything as it was.
+//! 1.9, not DualSPHysics' 1.5: 1.5 lets the rows just below the surface push into it (the
+//! surface of a 30 s flume run, condition 1 at 3 mm, rises by 6.5 mm); 1.9 leaves the band
+//! whose kernel the surface truncates unshifted, and the surface holds (docs/numerics.md).
+//! A = 0 (the default and the paper's) turns shifting off.
 //!
 //! With `numerics.shifting_continuity` the continuity equation sees the shift: the particle
 //! moves at v + u_s, so its density follows the volume it is given,
@@ -20,8 +20,8 @@
 //! particle's u_s of the previous force evaluation, `Particles::shift_u`/`shift_v`), and the
 //! wall particles' continuity sees the fluid's v + u_s likewise. The particle then carries its
 //! mass along u_s, and with it its momentum: there is no velocity correction, which would add
-//! Σ m (u_s·∇)v, a net force wherever the shift has a mean direction across the shear (that
-//! force ran the flume flow away, +39 % in 13 s, when the correction was kept; docs/numerics.md).
+//! Σ m (u_s·∇)v, a net force wherever the shift has a mean direction across the shear, which
+//! runs the flume flow away (docs/numerics.md, "The shift in the continuity equation").
 //! This is the continuity equation of the transport-velocity formulation (Adami, Hu & Adams
 //! 2013, J. Comput. Phys. 241, 292-307), without its conservative momentum flux
 //! ∇·(ρ v ⊗ u_s)/ρ.

@@ -2,8 +2,8 @@
 //!
 //! A step is a chain of about ten fork-join passes of ~0.1 ms each. When another process
 //! keeps one core busy, the worker that shares that core is descheduled for whole time
-//! slices, and every pass waits for it at its join: measured on the paper's channel, 2
-//! threads then ran 1.5-1.8× *slower* than 1 (1.4-1.6·10⁶ against 2.4·10⁶ particle-steps/s).
+//! slices, and every pass waits for it at its join, so 2 threads run *slower* than 1
+//! (docs/performance.md, "A busy machine": 1.60·10⁶ against 2.21·10⁶ particle-steps/s).
 //!
 //! So the solver keeps two pools, the full one and a single thread, and measures: it steps
 //! in segments of `SEGMENT` steps on the active pool and keeps their mean time per step;
@@ -14,7 +14,7 @@
 //! `EXPLORE_MAX` steps (≈ 0.4 %), and a switch starts it again at `EXPLORE_EVERY`: a machine
 //! whose load does not change stops paying for the trials, and a change of load is still
 //! seen within `EXPLORE_MAX` steps (≈ 15-60 s of wall time at 0.5-2 ms a step). Results
-//! do not depend on the choice: every thread count gives the same bits (tests/properties.rs),
+//! do not depend on the choice: every thread count gives the same bits (tests/determinism.rs),
 //! so switching changes only the speed.
 use std::sync::Arc;
 use std::time::Duration;
@@ -69,7 +69,7 @@ pub(crate) const DESCHEDULED: Duration = Duration::from_micros(200);
 /// an interrupt to a halted virtual CPU) is paid at every pass. Here the other worker runs a
 /// job that keeps taking pending work (`rayon::yield_now`) until `work` is done, so it is
 /// already looking when the next pass starts (docs/performance.md, "The other worker kept
-/// awake": the ghost-node fits and the packing, passes of 30-100 µs, gained most).
+/// awake": the ghost-node fits and the packing, passes of 30-100 µs, gain most).
 ///
 /// Why this cannot deadlock: the job is spawned before `work` pushes anything, so a thief
 /// (which takes the oldest job first) takes it first, at the bottom of its stack, where
@@ -81,11 +81,11 @@ pub(crate) const DESCHEDULED: Duration = Duration::from_micros(200);
 ///
 /// On a shared core a worker that never sleeps loses what the scheduler gives a thread
 /// that wakes from sleep (it runs first), so each time it is preempted holding a stolen
-/// piece of a pass the pass waits a whole time slice: with a busy loop on one core, a fixed
-/// two-thread pool ran 5× slower than one thread with a first version of this job that spun
-/// between looks, and 1.3-1.6× slower without any. So each idle look yields the core (`sched_yield`, ≈ 1 µs when nothing else wants it),
-/// and the job ends as soon as one look took longer than `DESCHEDULED`; the rest of `work`
-/// runs as without it.
+/// piece of a pass the pass waits a whole time slice: with a busy loop on one core, a job
+/// that spins between looks makes a fixed two-thread pool 5× slower than one thread
+/// (docs/performance.md, "Levers tried and not kept"). So each idle look yields the core
+/// (`sched_yield`, ≈ 1 µs when nothing else wants it), and the job ends as soon as one look
+/// took longer than `DESCHEDULED`; the rest of `work` runs as without it.
 pub(crate) fn with_workers_awake<R: Send>(work: impl FnOnce() -> R + Send) -> R {
     awake_unless_slower_than(DESCHEDULED, work)
 }
@@ -283,9 +283,8 @@ mod tests {
 
     /// Every piece cut short (a 2 ms step under the 100 ms budget between signal checks,
     /// so ≈ 50 steps a piece): the pieces still make up segments, the trial completes and
-    /// the solver does not stay on the trial pool. Before the pieces were added up, a trial
-    /// cut short was retried forever, and 1.5 mm predictor-corrector runs stepped on one
-    /// thread at half speed with the second idle.
+    /// the solver does not stay on the trial pool (a trial that never completes would be
+    /// retried forever, and the run would step on one thread with the second idle).
     #[test]
     fn pieces_cut_short_make_up_segments() {
         let mut t = Threads::new(2, true).unwrap();

@@ -9,7 +9,7 @@
 //! ρ C_d Σ_j l_r(y_j) u_j² ≈ (ρ C_d/Δx) ∫₀^{h_d} l_r u² dy: it grows as 1/Δx. The
 //! resolution-independent variant replaces the particle's Δx in the denominator by a fixed
 //! length Δx_ref (default the paper's 1.5 mm), f = −C_d l_r u|u| / (Δx_ref b), so the drag
-//! per unit bed area no longer changes with Δx and equals the paper's at Δx = Δx_ref.
+//! per unit bed area does not change with Δx and equals the paper's at Δx = Δx_ref.
 //! C_d [-] (0.8), D [m], h_d [m], b [m], u [m/s].
 use crate::Real;
 

@@ -2,8 +2,8 @@
 //! Lind, Chiapponi & Gómez-Gesteira 2022, Comp. Part. Mech. 9, 1-15,
 //! doi:10.1007/s40571-021-00403-3).
 //!
-//! Wall particles stay where DBC puts them, but their density no longer follows their own
-//! continuity equation. Before every force evaluation, each wall particle b takes the
+//! Wall particles stay where DBC puts them, but their density does not follow a continuity
+//! equation of their own. Before every force evaluation, each wall particle b takes the
 //! density of the fluid at its ghost node g (its mirror image across the wall line, see
 //! `WallPlanes::ghost`), carried back to b along the hydrostatic gradient:
 //!
@@ -14,13 +14,13 @@
 //! the moment matrix of the MLS filter (filter/mls_dilts_1999.rs; coordinates scaled by 1/h),
 //! ρ_g = c₀ (exact for a linear density field). English et al. extrapolate with the fitted
 //! gradient (c₁, c₂) instead; here that gradient's noise, carried 2-5 Δx down to the deepest
-//! wall layers, swung those walls' pressures by kilopascals and let fluid through the bed of
-//! a flume within 2-6 s (docs/numerics.md), so only its hydrostatic part is used. The wall
+//! wall layers, swings those walls' pressures by kilopascals and lets fluid through the bed
+//! of a flume within 2-6 s (docs/numerics.md), so only its hydrostatic part is used. The wall
 //! sums count in the `forces` stage time.
 //! Where A is near-singular the Shepard value Σ m W / Σ V W is used; with no fluid near g the
 //! wall gets ρ₀.
-//! The result is not clamped (English et al. do not): a clamp at ρ₀ let the fluid through
-//! the bed whenever an acoustic expansion passed over it. The integrators leave mDBC walls'
+//! The result is not clamped (English et al. do not): a clamp at ρ₀ lets the fluid through
+//! the bed whenever an acoustic expansion passes over it. The integrators leave mDBC walls'
 //! densities alone between evaluations (they have no continuity equation of their own).
 //!
 //! Why: under DBC a wall particle's density is its own kernel sum of the fluid plus a

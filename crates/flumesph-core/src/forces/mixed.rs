@@ -228,7 +228,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     };
     // Two passes over groups of G blocks: first every block's gather and kernel geometry
     // (short independent iterations, so several sqrt → divide chains overlap), then
-    // their pair terms. One pass per block left the loop waiting on that chain.
+    // their pair terms. One pass per block would leave the loop waiting on each chain.
     let mut blocks = [std::mem::MaybeUninit::<(Block<f32, L>, Geometry<f32, L>)>::uninit(); G];
     for group in nbrs.chunks(G * L) {
         let nblocks = group.len().div_ceil(L);
@@ -327,8 +327,9 @@ impl Wide for crate::lane::x8::F32x8 {
 /// The f32 pair loop of fluid particle a with one vector register per field: each block
 /// of `W::N` neighbours is a single "lane" of the generic pair arithmetic
 /// (`super::lane_geometry`, `super::lane_terms`), so the same source as the portable loop
-/// runs as vector code (written for the vector type, not left to the vectoriser: 1.15-1.25×
-/// the portable loop at the same width, performance.md).
+/// runs as vector code (written for the vector type, not left to the vectoriser: the AVX2
+/// `F32x8` form is 5-15 % faster than the portable 8-lane loop, docs/performance.md, "The
+/// 16-lane loop").
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
 #[inline(always)]
 fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
@@ -350,7 +351,7 @@ fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL:
     let rho0 = s(p.rho0 as f32);
     let dummy = padding(af);
     // Every index is checked once here, so full blocks are gathered without bounds checks
-    // (those checks and the padding branches were ≈ 5 % of the loop).
+    // (those checks and the padding branches inside the loop cost ≈ 5 % of it).
     assert!(nbrs.iter().all(|&b| (b as usize) < recs.len()), "neighbour index out of range");
     let mut nb: [&Packed32; 16] = [&dummy; 16];
     for chunk in nbrs.chunks(W::N) {

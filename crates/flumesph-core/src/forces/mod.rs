@@ -611,11 +611,10 @@ pub(crate) fn terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICI
 /// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic so the
 /// compiler emits vector instructions (one ymm register per field).
 ///
-/// The f64 loop keeps its own copy of the pair arithmetic: expressed through the generic
-/// `lane_geometry`/`lane_terms` of the mixed loop it measured 5 % slower (Rust example,
-/// 1 thread: 2.10·10⁶ vs 2.22·10⁶ particle-steps/s). The f64 loop is tested against the
-/// O(N²) reference kept in the test code (tests/pair_reference), the mixed loop against the
-/// f64 loop.
+/// The f64 loop keeps its own copy of the pair arithmetic: through the generic
+/// `lane_geometry`/`lane_terms` of the mixed loop it runs 5 % slower (docs/performance.md,
+/// "Levers tried and not kept"). The f64 loop is tested against the O(N²) reference kept in
+/// the test code (tests/pair_reference), the mixed loop against the f64 loop.
 const LANES: usize = 4;
 
 #[derive(Clone, Copy)]
@@ -700,8 +699,8 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let (mut div_r, mut mu_max) = (z, z);
     let (mut xs_u, mut xs_v) = (z, z);
     let (mut gcx, mut gcy) = (z, z);
-    // EXTRAS: XSPH or shifting is on (a compile-time false drops both sums from the loop:
-    // 5 % of the force stage with both off, measured by alternated runs).
+    // EXTRAS: XSPH or shifting is on (a compile-time false drops both sums from the loop,
+    // ≈ 5 % of the force stage with both off: docs/performance.md, "How the numbers moved").
     let xsph = EXTRAS && p.xsph_epsilon > 0.0;
     let shift = EXTRAS && p.shift_ah > 0.0;
     let shift_rho = shift && p.shift_continuity;
