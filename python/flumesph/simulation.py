@@ -24,77 +24,8 @@ from .output import RunLock, TimeSeries, prepare_run_directory, profiles_csv, wr
 
 
 
-def core_config(case: Case) -> dict[str, Any]:
-    """The core's SolverConfig (crates/flumesph-core/src/config.rs) for a case."""
-    dx = case["numerics.dx"]
-    kernel = case["numerics.kernel"]
-    tens = case["numerics.tensile_correction"]
-    depth = case["domain.depth"]
-    return {
-        "dx": dx,
-        "h": case.h,
-        "kernel": kernel,
-        "tensile_correction": tens == "on" or (tens == "auto" and kernel == "cubic-spline"),
-        "rho0": case["fluid.density"],
-        "c0": case["fluid.sound_speed"],
-        "eos": case["fluid.eos"],
-        "gamma": case["fluid.gamma"],
-        "viscosity": case["numerics.viscosity"],
-        "nu": case["fluid.viscosity"],
-        "artificial_alpha": case["numerics.artificial_alpha"],
-        "turbulence": case["turbulence.model"],
-        "smagorinsky_cs": case["turbulence.smagorinsky_cs"],
-        "sps_ci": case["turbulence.ci"],
-        "sps_delta": case["turbulence.filter_width"] or dx / math.sqrt(2.0),
-        "mixing_length": {
-            "kappa": case["turbulence.kappa"],
-            "lambda": case["turbulence.lambda"],
-            "total_depth": depth,
-            "depth_source": case["turbulence.depth"],
-            "depth_update_interval": case["turbulence.depth_update_interval"],
-        },
-        "bed_drag": {
-            "enabled": case["bed.drag"],
-            "sphere_diameter": case["bed.sphere_diameter"],
-            "roughness_height": case["bed.roughness_height"],
-            "drag_coefficient": case["bed.drag_coefficient"],
-            "unit_width": case["bed.unit_width"],
-            "resolution_independent": case["bed.drag_form"] == "resolution-independent",
-        },
-        "xsph_epsilon": case["numerics.xsph_epsilon"],
-        "shifting": case["numerics.shifting"],
-        "shifting_surface": case["numerics.shifting_surface"],
-        "shifting_continuity": case["numerics.shifting_continuity"],
-        "wall_offset": case["numerics.wall_offset"],
-        "density_filter": case["numerics.density_filter"],
-        "filter_interval": case["numerics.filter_interval"],
-        "density_diffusion": case["numerics.density_diffusion"],
-        "diffusion_delta": case["numerics.diffusion_delta"],
-        "integrator": case["numerics.integrator"],
-        "boundary": case["numerics.boundary"],
-        "verlet_interval": case["numerics.verlet_interval"],
-        "cfl": case["numerics.cfl"],
-        "dt_min": case["numerics.dt_min"],
-        "density_band": case["numerics.density_band"],
-        "gravity": list(case.gravity_vector()),
-        "body_force": [case["body_force.x"], case["body_force.y"]],
-        "neighbour_skin": case["numerics.neighbour_skin"],
-        "threads": case["numerics.threads"],
-        "adaptive_threads": case["numerics.adaptive_threads"],
-        "precision": case["numerics.precision"],
-    }
-
-
-def core_geometry(case: Case) -> dict[str, Any]:
-    kind = case["domain.kind"]
-    if kind == "flume":
-        return {"kind": "flume", "length": case["domain.length"], "depth": case["domain.depth"]}
-    if kind == "channel":
-        return {"kind": "channel", "length": case["domain.length"], "height": case["domain.height"]}
-    return {"kind": "tank", "length": case["domain.length"], "height": case["domain.height"], "fluid_blocks": case["domain.fluid_blocks"]}
-
-
 def core_initial(case: Case) -> dict[str, Any]:
+    """The initial velocity as the core reads it (geometry::InitialVelocity)."""
     v = case["initial.velocity"]
     if v == "rest":
         return {"kind": "rest"}
@@ -115,7 +46,7 @@ class Simulation:
 
         self.case = case
         self.estimate = check_fits(case)
-        self._solver = _core.Solver(core_config(case), core_geometry(case), case["numerics.wall_layers"], core_initial(case))
+        self._solver = _core.Solver(case.to_dict(), core_initial(case))  # the core reads the schema's sections (crates/flumesph-core/src/case.rs)
         self.out = Path(out) if out is not None else None
         self.timeseries = TimeSeries()
         self.status = "created"

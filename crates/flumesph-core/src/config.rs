@@ -1,8 +1,9 @@
-//! Solver configuration: every numerical and physical option of the core.
-//!
-//! The Python `Case` validates user input (types, units, bounds) before building this;
-//! `SolverConfig::check` re-checks the invariants the core relies on, so the core is
-//! safe to drive directly from Rust too.
+//! Solver configuration: every numerical and physical option of the core, as the solver
+//! reads it. It is derived from the case (case.rs), whose fields and defaults schema.py
+//! declares once; `SolverConfig::check` re-checks the invariants the core relies on, so the
+//! core is safe to drive directly from Rust too (`with_dx` gives a configuration for Rust
+//! callers and tests). The serde defaults on fields added after checkpoints were first
+//! written are the values that mean "as before the field existed" (checkpoint.rs).
 use serde::{Deserialize, Serialize};
 
 use crate::error::CoreError;

@@ -7,6 +7,7 @@
 
 pub mod bed;
 pub mod boundary;
+pub mod case;
 pub mod checkpoint;
 pub mod config;
 pub mod eos;

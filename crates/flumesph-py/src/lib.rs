@@ -2,8 +2,9 @@
 //! long calls, and Ctrl-C. No physics here.
 use std::time::Duration;
 
-use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
-use flumesph_core::{CoreError, ParticleKind, Solver as CoreSolver, SolverConfig};
+use flumesph_core::case::Case;
+use flumesph_core::geometry::InitialVelocity;
+use flumesph_core::{CoreError, ParticleKind, Solver as CoreSolver};
 use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -45,11 +46,13 @@ struct Solver {
 #[pymethods]
 impl Solver {
     #[new]
-    fn new(py: Python<'_>, config: &Bound<'_, PyAny>, geometry: &Bound<'_, PyAny>, wall_layers: usize, initial: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let config: SolverConfig = convert("config", config)?;
-        let geometry: GeometrySpec = convert("geometry", geometry)?;
+    /// `case`: the resolved case (`Case.to_dict()`); `initial`: the initial velocity
+    /// ({"kind": "rest"}, {"kind": "uniform", "u": …} or {"kind": "profile", "y": […], "u": […]}).
+    fn new(py: Python<'_>, case: &Bound<'_, PyAny>, initial: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let case: Case = convert("case", case)?;
         let initial: InitialVelocity = convert("initial velocity", initial)?;
-        let inner = py.detach(|| CoreSolver::from_geometry(config, &geometry, wall_layers, &initial)).map_err(|e| to_py(py, e))?;
+        let (config, geometry) = (case.solver_config(), case.geometry());
+        let inner = py.detach(|| CoreSolver::from_geometry(config, &geometry, case.wall_layers(), &initial)).map_err(|e| to_py(py, e))?;
         Ok(Solver { inner })
     }
 
