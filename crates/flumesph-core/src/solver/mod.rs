@@ -15,7 +15,13 @@ use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
 use crate::turbulence::closure::{Closure, ColumnDepths};
 use crate::threads::Threads;
-use crate::{filter, timestep, Real};
+use crate::{filter, Real};
+
+mod checks;
+mod diagnostics;
+
+use checks::Bounds;
+pub use diagnostics::Diagnostics;
 
 /// Accumulated wall time per stage, s.
 #[derive(Debug, Clone, Copy, Default)]
@@ -28,63 +34,7 @@ pub struct StageTimes {
     pub checks: f64,
 }
 
-/// Whole-domain quantities for time series, all SI.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Diagnostics {
-    pub time: Real,
-    pub steps: u64,
-    pub dt: Real,
-    pub total_mass: Real,
-    pub fluid_mass: Real,
-    pub kinetic_energy: Real,
-    /// Mean streamwise velocity of the fluid particles (each represents equal volume).
-    pub mean_u: Real,
-    pub max_speed: Real,
-    pub min_rho: Real,
-    pub max_rho: Real,
-    pub n_fluid: usize,
-    pub n_wall: usize,
-}
 
-/// What the end-of-step scan finds (see `Solver::scan`).
-#[derive(Debug, Clone, Copy)]
-struct Scan {
-    /// Lowest index of a broken particle, or usize::MAX.
-    broken: usize,
-    /// min over fluid of min(Δt_f, Δt_cv), s.
-    dt_bound: Real,
-    nu_t_max: Real,
-    speed2_max: Real,
-    accel2_max: Real,
-}
-
-impl Scan {
-    const EMPTY: Scan = Scan {
-        broken: usize::MAX,
-        dt_bound: Real::INFINITY,
-        nu_t_max: 0.0,
-        speed2_max: 0.0,
-        accel2_max: 0.0,
-    };
-
-    /// Exact (min/max only), so the result does not depend on how rayon splits the work.
-    fn merge(a: Scan, b: Scan) -> Scan {
-        Scan {
-            broken: a.broken.min(b.broken),
-            dt_bound: a.dt_bound.min(b.dt_bound),
-            nu_t_max: a.nu_t_max.max(b.nu_t_max),
-            speed2_max: a.speed2_max.max(b.speed2_max),
-            accel2_max: a.accel2_max.max(b.accel2_max),
-        }
-    }
-}
-
-/// Domain bounds outside which a fluid particle has escaped through a wall.
-#[derive(Debug, Clone, Copy)]
-struct Bounds {
-    x: [Real; 2],
-    y_min: Real,
-}
 
 pub struct Solver {
     pub config: SolverConfig,
@@ -357,80 +307,6 @@ impl Solver {
         });
     }
 
-    /// One pass over all particles after a step: the first broken particle (if any), the
-    /// Δt bound, and the speed and acceleration bounds for the next neighbour-list check.
-    fn scan(&self) -> Scan {
-        let p = &self.particles;
-        let rho0 = self.config.rho0;
-        let band = self.config.density_band;
-        let b = self.bounds;
-        let h = self.config.h;
-        let eos = &self.eos;
-        let rates = &self.rates;
-        (0..p.len())
-            .into_par_iter()
-            .with_min_len(crate::neighbours::CHUNK)
-            .map(|i| {
-                let fluid = p.kind[i] == ParticleKind::Fluid;
-                let finite = p.x[i].is_finite()
-                    && p.y[i].is_finite()
-                    && p.u[i].is_finite()
-                    && p.v[i].is_finite()
-                    && p.rho[i].is_finite();
-                let broken = !finite
-                    || (p.rho[i] / rho0 - 1.0).abs() > band
-                    || (fluid && (p.y[i] < b.y_min || p.x[i] < b.x[0] || p.x[i] > b.x[1]));
-                let r = &rates[i];
-                if !fluid {
-                    return Scan {
-                        broken: if broken { i } else { usize::MAX },
-                        ..Scan::EMPTY
-                    };
-                }
-                Scan {
-                    broken: if broken { i } else { usize::MAX },
-                    dt_bound: timestep::particle_bound(h, r.ax, r.ay, eos.sound_speed(p.rho[i]), r.mu_max),
-                    nu_t_max: p.nu_t[i],
-                    speed2_max: p.u[i] * p.u[i] + p.v[i] * p.v[i],
-                    accel2_max: r.ax * r.ax + r.ay * r.ay,
-                }
-            })
-            .reduce(|| Scan::EMPTY, Scan::merge)
-    }
-
-    /// Δt for the next step and the motion bounds, from a scan.
-    fn apply_scan(&mut self, s: &Scan) {
-        let nu = if self.params.laminar {
-            self.config.nu
-        } else {
-            0.0
-        } + s.nu_t_max;
-        self.viscous_dt = timestep::viscous_bound(self.config.h, nu);
-        self.dt = (self.config.cfl * s.dt_bound).min(self.viscous_dt);
-        self.motion_bounds = (s.speed2_max.sqrt(), s.accel2_max.sqrt());
-    }
-
-    /// Verlet's leapfrog form amplifies diffusion: the stiffest viscous mode grows by about
-    /// 1 + Δt/Δt_ν per step between corrective steps (Δt_ν the viscous bound), so the
-    /// scheme is refused unless verlet_interval · Δt ≤ Δt_ν (growth ≲ e between corrective
-    /// steps). Flume flows at c₀ = 60 m/s sit near 0.15; viscous benchmarks near 50.
-    fn check_verlet(&self) -> Result<(), CoreError> {
-        let n = self.config.verlet_interval as Real;
-        if self.config.integrator == IntegratorKind::Verlet && n * self.dt > self.viscous_dt {
-            return Err(CoreError::config(
-                "numerics.integrator",
-                format!(
-                    "\"verlet\" is unstable where viscosity limits the time step: numerics.verlet_interval × Δt = {} × {:.3e} s exceeds the viscous bound {:.3e} s (the leapfrog form amplifies diffusion between corrective steps); use \"predictor-corrector\" or a numerics.verlet_interval ≤ {}",
-                    self.config.verlet_interval,
-                    self.dt,
-                    self.viscous_dt,
-                    (self.viscous_dt / self.dt).floor().max(1.0)
-                ),
-            ));
-        }
-        Ok(())
-    }
-
     /// One time step (predictor-corrector or Verlet, as configured).
     pub fn step(&mut self) -> Result<(), CoreError> {
         let target = self.steps + 1;
@@ -592,50 +468,6 @@ impl Solver {
         self.times.filter += t.elapsed().as_secs_f64();
     }
 
-    /// The error for broken particle i: non-finite values, density out of band, or
-    /// escape through a wall.
-    fn instability(&self, i: usize) -> CoreError {
-        let p = &self.particles;
-        let rho0 = self.config.rho0;
-        let band = self.config.density_band;
-        let b = self.bounds;
-        {
-            let (field, value, hint) = if !p.u[i].is_finite() || !p.v[i].is_finite() {
-                (
-                    "velocity",
-                    if p.u[i].is_finite() { p.v[i] } else { p.u[i] },
-                    "raise fluid.sound_speed or lower numerics.cfl",
-                )
-            } else if !p.x[i].is_finite() || !p.y[i].is_finite() {
-                (
-                    "position",
-                    if p.x[i].is_finite() { p.y[i] } else { p.x[i] },
-                    "raise fluid.sound_speed or lower numerics.cfl",
-                )
-            } else if !p.rho[i].is_finite() || (p.rho[i] / rho0 - 1.0).abs() > band {
-                (
-                    "density",
-                    p.rho[i],
-                    "raise fluid.sound_speed, lower numerics.cfl, or widen numerics.density_band",
-                )
-            } else {
-                (
-                    "position (left the domain through a wall)",
-                    if p.y[i] < b.y_min { p.y[i] } else { p.x[i] },
-                    "lower numerics.cfl, raise fluid.sound_speed, or add numerics.wall_layers",
-                )
-            };
-            CoreError::Instability {
-                time: self.time,
-                step: self.steps,
-                particle: p.id[i] as u64,
-                field: field.into(),
-                value,
-                hint: hint.into(),
-            }
-        }
-    }
-
     /// Steps until `time ≥ t_target` (the last step is not shortened, so the final time
     /// may exceed the target by less than one Δt) or until `wall_budget` has passed.
     /// Returns true when the target was reached.
@@ -645,40 +477,6 @@ impl Solver {
         wall_budget: Option<Duration>,
     ) -> Result<bool, CoreError> {
         self.drive(|s| s.time < t_target, wall_budget)
-    }
-
-    pub fn diagnostics(&self) -> Diagnostics {
-        let p = &self.particles;
-        let mut d = Diagnostics {
-            time: self.time,
-            steps: self.steps,
-            dt: self.dt,
-            min_rho: Real::INFINITY,
-            max_rho: Real::NEG_INFINITY,
-            ..Default::default()
-        };
-        let mut sum_u = 0.0;
-        for i in 0..p.len() {
-            d.total_mass += p.mass[i];
-            d.min_rho = d.min_rho.min(p.rho[i]);
-            d.max_rho = d.max_rho.max(p.rho[i]);
-            if p.kind[i] == ParticleKind::Fluid {
-                let s2 = p.u[i] * p.u[i] + p.v[i] * p.v[i];
-                d.fluid_mass += p.mass[i];
-                d.kinetic_energy += 0.5 * p.mass[i] * s2;
-                d.max_speed = d.max_speed.max(s2.sqrt());
-                sum_u += p.u[i];
-                d.n_fluid += 1;
-            } else {
-                d.n_wall += 1;
-            }
-        }
-        d.mean_u = if d.n_fluid > 0 {
-            sum_u / d.n_fluid as Real
-        } else {
-            0.0
-        };
-        d
     }
 
     /// Shepard-interpolated fields at points (see probe.rs).
