@@ -194,7 +194,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let recs = &data.recs;
     let af = &recs[a].f;
     let rho0 = p.rho0 as f32;
-    let centre = Centre::new(p, af[U], af[V], af[RHO], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]]);
+    let centre = Centre::new(p, af[U], af[V], [rho0 + af[RHO], af[RHO]], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]], [0.0; 2]);
     let mut acc = Acc::<f32, L>::new();
     let (lh, ll, half) = period_hi_lo(p);
     let (axh, axl, ayh, ayl) = (af[XH], af[XL], af[YH], af[YL]);
@@ -224,6 +224,8 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             txy: col[TXY],
             tyy: col[TYY],
             fluid: col[FLUID],
+            su: [0.0; L],
+            sv: [0.0; L],
         }
     };
     // Two passes over groups of G blocks: first every block's gather and kernel geometry
@@ -343,12 +345,12 @@ fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL:
     let af = &recs[a].f;
     // f32 → f64 → f32 is exact, so `of` broadcasts the record's value unchanged.
     let s = |x: f32| W::of(x as f64);
-    let centre = Centre::new(p, s(af[U]), s(af[V]), s(af[RHO]), s(af[PRHO2]), s(af[TENS]), s(af[C]), [s(af[TXX]), s(af[TXY]), s(af[TYY])]);
+    let rho0 = s(p.rho0 as f32);
+    let centre = Centre::new(p, s(af[U]), s(af[V]), [rho0 + s(af[RHO]), s(af[RHO])], s(af[PRHO2]), s(af[TENS]), s(af[C]), [s(af[TXX]), s(af[TXY]), s(af[TYY])], [W::ZERO; 2]);
     let mut acc = Acc::<W, 1>::new();
     let (lh, ll, half) = period_hi_lo(p);
     let (lh, ll, half, neg_half, zero) = (s(lh), s(ll), s(half), s(-half), W::ZERO);
     let (axh, axl, ayh, ayl) = (s(af[XH]), s(af[XL]), s(af[YH]), s(af[YL]));
-    let rho0 = s(p.rho0 as f32);
     let dummy = padding(af);
     // Every index is checked once here, so full blocks are gathered without bounds checks
     // (those checks and the padding branches inside the loop cost ≈ 5 % of it).
@@ -389,9 +391,11 @@ fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL:
             txy: [col[TXY]],
             tyy: [col[TYY]],
             fluid: [col[FLUID]],
+            su: [W::ZERO],
+            sv: [W::ZERO],
         };
         let geo = lane_geometry::<W, K>(&centre, dx, dy, rho);
-        lane_terms::<W, 1, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(&centre, &blk, 0, geo, &mut acc);
+        lane_terms::<W, 1, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, true>(&centre, &blk, 0, geo, &mut acc);
     }
     let e = &data.exact[a];
     acc.finish(p, e[1], e[2], e[3])

@@ -18,13 +18,14 @@ pub mod mixed;
 pub use crate::rates::Rates;
 use rayon::prelude::*;
 
-use crate::config::{DiffusionKind, SolverConfig, TurbulenceKind, ViscosityKind};
+use crate::config::{SolverConfig, TurbulenceKind, ViscosityKind};
 use crate::eos::Eos;
 use crate::kernel::{Kernel, Shape};
 use crate::lane::Lane;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
 use crate::viscosity::{lo_shao_2002, monaghan_1992};
+use crate::diffusion::molteni_colagrossi_2009;
 use crate::{bed, shifting, tensile, xsph, Real};
 
 /// What the neighbour side of a pair needs, packed so one gather loads it all.
@@ -115,14 +116,11 @@ pub struct PairParams {
     pub drag: Option<DragParams>,
     /// Reference density ρ₀ (the mixed loop stores ρ − ρ₀).
     pub rho0: Real,
-    /// Density diffusion between fluid particles (Molteni & Colagrossi 2009; Fourtakas et
-    /// al. 2019): dρ_a/dt += D Σ_b V_b [(ρ_a − ρ_b) − H y_ab] (r_ab·∇_a W_ab)/(r²+η²), with
-    /// D = 2δ h c₀ (0: off) and H = `diffusion_hyd`. The sum is 2 Σ_b V_b φ_ab F (the SPH
-    /// Laplacian of φ), so D/2 · ∇²ρ: a diffusion of ρ with diffusivity δ h c₀.
+    /// D of the density diffusion (diffusion/molteni_colagrossi_2009.rs; 0: off).
     pub diffusion: Real,
-    /// Fourtakas: H = ρ₀ g_y / c₀², the hydrostatic density difference per metre of height
-    /// (the linearised EOS; the gravity component along y only: in the periodic flume the
-    /// streamwise component drives the flow without a pressure gradient). Molteni: 0.
+    /// H of the density diffusion: ρ₀ g_y/c₀² (Fourtakas; the gravity component along y
+    /// only: in the periodic flume the streamwise component drives the flow without a
+    /// pressure gradient), 0 (Molteni).
     pub diffusion_hyd: Real,
 }
 
@@ -174,14 +172,8 @@ impl PairParams {
             body_force: config.body_force,
             drag,
             rho0: config.rho0,
-            diffusion: match config.density_diffusion {
-                DiffusionKind::None => 0.0,
-                _ => 2.0 * config.diffusion_delta * config.h * config.c0,
-            },
-            diffusion_hyd: match config.density_diffusion {
-                DiffusionKind::Fourtakas => config.rho0 * config.gravity[1] / (config.c0 * config.c0),
-                _ => 0.0,
-            },
+            diffusion: molteni_colagrossi_2009::coefficients(config).0,
+            diffusion_hyd: molteni_colagrossi_2009::coefficients(config).1,
         }
     }
 }
@@ -359,7 +351,8 @@ pub(crate) struct Block<F: Lane, const L: usize> {
     pub u: [F; L],
     pub v: [F; L],
     pub rho: [F; L],
-    /// ρ_b − ρ₀ (the density diffusion's differences without the rounding of ρ).
+    /// ρ_b minus the loop's reference density, for the density diffusion's differences:
+    /// ρ₀ in f32 (the differences without the rounding of ρ), 0 in f64.
     pub rho_dev: [F; L],
     pub mass: [F; L],
     pub p_rho2: [F; L],
@@ -369,6 +362,9 @@ pub(crate) struct Block<F: Lane, const L: usize> {
     pub txy: [F; L],
     pub tyy: [F; L],
     pub fluid: [F; L],
+    /// Shift velocity of the last evaluation (numerics.shifting_continuity).
+    pub su: [F; L],
+    pub sv: [F; L],
 }
 
 /// The particle a of a pair loop, and the loop's constants, in type F.
@@ -377,7 +373,7 @@ pub(crate) struct Centre<F: Lane> {
     pub u: F,
     pub v: F,
     pub rho: F,
-    /// ρ_a − ρ₀ (the density diffusion's differences without the rounding of ρ).
+    /// ρ_a minus the loop's reference density (as `Block::rho_dev`).
     pub rho_dev: F,
     pub p_rho2: F,
     pub tensile: F,
@@ -385,6 +381,8 @@ pub(crate) struct Centre<F: Lane> {
     pub txx: F,
     pub txy: F,
     pub tyy: F,
+    pub su: F,
+    pub sv: F,
     alpha_w: F,
     alpha_f: F,
     inv_h: F,
@@ -399,19 +397,22 @@ pub(crate) struct Centre<F: Lane> {
     hyd: F,
     xsph: bool,
     shift: bool,
+    /// The shift in the continuity equation (numerics.shifting_continuity).
+    shift_rho: bool,
 }
 
 impl<F: Lane> Centre<F> {
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    /// `rho_dev` is ρ_a − ρ₀; ρ_a itself is ρ₀ + rho_dev in type F.
-    pub fn new(p: &PairParams, u: F, v: F, rho_dev: F, p_rho2: F, tensile: F, c: F, tau: [F; 3]) -> Self {
+    /// `rho` is ρ_a, `rho_dev` ρ_a minus the loop's reference density; `shift` the shift
+    /// velocity of the last evaluation.
+    pub fn new(p: &PairParams, u: F, v: F, [rho, rho_dev]: [F; 2], p_rho2: F, tensile: F, c: F, tau: [F; 3], shift: [F; 2]) -> Self {
         let k = F::of;
         let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
         Centre {
             u,
             v,
-            rho: k(p.rho0) + rho_dev,
+            rho,
             rho_dev,
             p_rho2,
             tensile,
@@ -419,6 +420,8 @@ impl<F: Lane> Centre<F> {
             txx: tau[0],
             txy: tau[1],
             tyy: tau[2],
+            su: shift[0],
+            sv: shift[1],
             alpha_w: k(alpha_w),
             alpha_f: k(alpha_f),
             inv_h: k(inv_h),
@@ -433,6 +436,7 @@ impl<F: Lane> Centre<F> {
             hyd: k(p.diffusion_hyd),
             xsph: p.xsph_epsilon > 0.0,
             shift: p.shift_ah > 0.0,
+            shift_rho: p.shift_ah > 0.0 && p.shift_continuity,
         }
     }
 }
@@ -507,7 +511,7 @@ pub(crate) fn lane_geometry<F: Lane, K: Shape>(a: &Centre<F>, dx: F, dy: F, rho_
 /// (the summation order differs from a plain loop, so results agree with one to rounding,
 /// and are still independent of the thread count).
 #[inline(always)]
-pub(crate) fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
+pub(crate) fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
     a: &Centre<F>,
     blk: &Block<F, L>,
     k: usize,
@@ -523,9 +527,11 @@ pub(crate) fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ART
     let fdy = f * dy;
 
     acc.drho[k] = mass.mul_add(du.mul_add(fdx, dv * fdy), acc.drho[k]);
+    if EXTRAS && a.shift_rho {
+        acc.drho[k] = mass.mul_add((a.su - blk.su[k]).mul_add(fdx, (a.sv - blk.sv[k]) * fdy), acc.drho[k]);
+    }
     if DIFFUSION {
-        let phi = (a.rho_dev - blk.rho_dev[k]) - a.hyd * dy;
-        acc.drho[k] = (a.diff * blk.vol[k] * blk.fluid[k] * phi).mul_add(r2 * f * inv_r2eta, acc.drho[k]);
+        acc.drho[k] = molteni_colagrossi_2009::add_pair(acc.drho[k], a.diff, a.hyd, blk.vol[k], blk.fluid[k], a.rho_dev - blk.rho_dev[k], dy, r2, f, inv_r2eta);
     }
 
     let mut pterm = a.p_rho2 + blk.p_rho2[k];
@@ -560,13 +566,13 @@ pub(crate) fn lane_terms<F: Lane, const L: usize, const TENSILE: bool, const ART
     acc.g[2][k] = (-vdv).mul_add(fdx, acc.g[2][k]);
     acc.g[3][k] = (-vdv).mul_add(fdy, acc.g[3][k]);
     acc.div_r[k] -= blk.vol[k] * r2 * f;
-    if a.shift {
+    if EXTRAS && a.shift {
         acc.gc[0][k] = blk.vol[k].mul_add(fdx, acc.gc[0][k]);
         acc.gc[1][k] = blk.vol[k].mul_add(fdy, acc.gc[1][k]);
     }
     let mu = (a.h * v_dot_r * inv_r2eta).abs();
     acc.mu_max[k] = acc.mu_max[k].max(r2.select_lt(a.support2, mu, F::ZERO));
-    if a.xsph {
+    if EXTRAS && a.xsph {
         let wx = xsph::pair_weight(a.eps, mass * blk.fluid[k], a.rho, blk.rho[k], w);
         acc.xs_u[k] -= wx * du;
         acc.xs_v[k] -= wx * dv;
@@ -603,36 +609,16 @@ pub(crate) fn terms<F: Lane, const L: usize, const TENSILE: bool, const ARTIFICI
 ) {
     for k in 0..L {
         let lane = std::array::from_fn(|m| geo.g[m][k]);
-        lane_terms::<F, L, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(a, blk, k, lane, acc);
+        lane_terms::<F, L, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, true>(a, blk, k, lane, acc);
     }
 }
 
 /// Lanes of the f64 blocked pair loop: neighbours are gathered in blocks of `LANES` into
-/// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic so the
-/// compiler emits vector instructions (one ymm register per field).
-///
-/// The f64 loop keeps its own copy of the pair arithmetic: through the generic
-/// `lane_geometry`/`lane_terms` of the mixed loop it runs 5 % slower (docs/performance.md,
-/// "Levers tried and not kept"). The f64 loop is tested against the O(N²) reference kept in
-/// the test code (tests/pair_reference), the mixed loop against the f64 loop.
+/// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic (the
+/// generic `lane_geometry`/`lane_terms`, as the mixed loop) so the compiler emits vector
+/// instructions (one ymm register per field). Tested against the O(N²) reference kept in
+/// the test code (tests/pair_reference), the mixed loop against this one.
 const LANES: usize = 4;
-
-#[derive(Clone, Copy)]
-struct Block64 {
-    x: [Real; LANES],
-    y: [Real; LANES],
-    u: [Real; LANES],
-    v: [Real; LANES],
-    rho: [Real; LANES],
-    mass: [Real; LANES],
-    p_rho2: [Real; LANES],
-    vol: [Real; LANES],
-    c: [Real; LANES],
-    txx: [Real; LANES],
-    txy: [Real; LANES],
-    tyy: [Real; LANES],
-    fluid: [Real; LANES],
-}
 
 // `columns4` reads fields by position: the blocks are 4 lanes, and NeighbourData keeps
 // x, y, u, v | ρ, m, P/ρ², V | τxx, τxy, τyy, fluid in this order.
@@ -691,19 +677,13 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     nbrs: &[u32],
 ) -> Rates {
     let a = &data[a];
-    let (alpha_w, alpha_f, inv_h) = p.kernel.scales();
-    let lam = 4.0 * p.nu0;
+    // f64 takes the density differences of ρ itself (reference density 0).
+    let centre = Centre::new(p, a.u, a.v, [a.rho, a.rho], a.p_rho2, a.tensile, a.c, [a.txx, a.txy, a.tyy], [a.su, a.sv]);
+    let mut acc = Acc::<Real, LANES>::new();
     let z = [0.0; LANES];
-    let (mut ax, mut ay, mut drho) = (z, z, z);
-    let (mut g0, mut g1, mut g2, mut g3) = (z, z, z, z);
-    let (mut div_r, mut mu_max) = (z, z);
-    let (mut xs_u, mut xs_v) = (z, z);
-    let (mut gcx, mut gcy) = (z, z);
-    // EXTRAS: XSPH or shifting is on (a compile-time false drops both sums from the loop,
+    // EXTRAS: XSPH or shifting is on (a compile-time false drops their sums from the loop,
     // ≈ 5 % of the force stage with both off: docs/performance.md, "How the numbers moved").
-    let xsph = EXTRAS && p.xsph_epsilon > 0.0;
-    let shift = EXTRAS && p.shift_ah > 0.0;
-    let shift_rho = shift && p.shift_continuity;
+    let shift_rho = EXTRAS && p.shift_ah > 0.0 && p.shift_continuity;
     let (period, half_period) = match p.periodic.length {
         Some(l) => (l, 0.5 * l),
         None => (0.0, Real::INFINITY),
@@ -714,14 +694,18 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
         let nb: [&NeighbourData; LANES] = std::array::from_fn(|k| if k < chunk.len() { &data[chunk[k] as usize] } else { &dummy });
         let [x, y, u, v] = columns4(&nb, 0);
         let [rho, mass, p_rho2, vol] = columns4(&nb, 4);
-        let [txx, txy, tyy, fluid] = if SPS || xsph || DIFFUSION { columns4(&nb, 8) } else { [z; 4] };
+        let [txx, txy, tyy, fluid] = if SPS || (EXTRAS && p.xsph_epsilon > 0.0) || DIFFUSION { columns4(&nb, 8) } else { [z; 4] };
         let [_, _, su, sv] = if shift_rho { columns4(&nb, 12) } else { [z; 4] };
-        let blk = Block64 {
-            x,
-            y,
+        let blk = Block::<Real, LANES> {
+            dx: std::array::from_fn(|k| {
+                let d0 = a.x - x[k];
+                if d0 > half_period { d0 - period } else if d0 < -half_period { d0 + period } else { d0 }
+            }),
+            dy: std::array::from_fn(|k| a.y - y[k]),
             u,
             v,
             rho,
+            rho_dev: rho,
             mass,
             p_rho2,
             vol,
@@ -730,105 +714,13 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             txy,
             tyy,
             fluid,
+            su,
+            sv,
         };
         for k in 0..LANES {
-            let d0 = a.x - blk.x[k];
-            let dx = if d0 > half_period { d0 - period } else if d0 < -half_period { d0 + period } else { d0 };
-            let dy = a.y - blk.y[k];
-            let r2 = dx.mul_add(dx, dy * dy);
-            let inside = r2 < p.support2;
-            let r = r2.sqrt();
-            let q = r * inv_h;
-            // One division gives all three reciprocals the pair needs:
-            // 1/q, 1/(r²+η²) and 1/(ρ_a+ρ_b) (the divider is the loop's bottleneck).
-            let qs = if K::NEEDS_INV_Q { q.max(1.0e-6) } else { 1.0 };
-            let r2eta = r2 + p.eta2;
-            let rho_sum = a.rho + blk.rho[k];
-            let inv_all = 1.0 / (qs * r2eta * rho_sum);
-            let inv_q = r2eta * rho_sum * inv_all;
-            let inv_r2eta = qs * rho_sum * inv_all;
-            let inv_rho_sum = qs * r2eta * inv_all;
-            let (ws, fs) = K::w_f(q, inv_q);
-            // Both shapes are exactly zero at and beyond q = 2.
-            let (w, f) = (alpha_w * ws, alpha_f * fs);
-            let mass = blk.mass[k];
-            let du = a.u - blk.u[k];
-            let dv = a.v - blk.v[k];
-            let v_dot_r = du.mul_add(dx, dv * dy);
-            let fdx = f * dx;
-            let fdy = f * dy;
-
-            drho[k] = mass.mul_add(du.mul_add(fdx, dv * fdy), drho[k]);
-            if shift_rho {
-                drho[k] = mass.mul_add((a.su - su[k]).mul_add(fdx, (a.sv - sv[k]) * fdy), drho[k]);
-            }
-            if DIFFUSION {
-                let phi = (a.rho - blk.rho[k]) - p.diffusion_hyd * dy;
-                drho[k] = (p.diffusion * blk.vol[k] * blk.fluid[k] * phi).mul_add(r2 * f * inv_r2eta, drho[k]);
-            }
-
-            let mut pterm = a.p_rho2 + blk.p_rho2[k];
-            if TENSILE {
-                pterm += (a.tensile + tensile::coefficient(blk.p_rho2[k])) * tensile::factor(w, p.inv_w_dx);
-            }
-            if ARTIFICIAL {
-                pterm += monaghan_1992::pi_ab(p.artificial_alpha, p.h, v_dot_r, inv_r2eta, a.c + blk.c[k], inv_rho_sum);
-            }
-            let mut cx = -pterm;
-            let mut cy = -pterm;
-            let (mut ex, mut ey) = (0.0, 0.0);
-            if LAMINAR {
-                let lv = lo_shao_2002::pair_factor(lam, r2, f, inv_r2eta, inv_rho_sum);
-                ex += lv * du;
-                ey += lv * dv;
-            }
-            if SPS {
-                let sxy = a.txy + blk.txy[k];
-                cx += a.txx + blk.txx[k];
-                cy += a.tyy + blk.tyy[k];
-                ex += sxy * fdy;
-                ey += sxy * fdx;
-            }
-            ax[k] = mass.mul_add(cx.mul_add(fdx, ex), ax[k]);
-            ay[k] = mass.mul_add(cy.mul_add(fdy, ey), ay[k]);
-
-            let vdu = blk.vol[k] * du;
-            let vdv = blk.vol[k] * dv;
-            g0[k] = (-vdu).mul_add(fdx, g0[k]);
-            g1[k] = (-vdu).mul_add(fdy, g1[k]);
-            g2[k] = (-vdv).mul_add(fdx, g2[k]);
-            g3[k] = (-vdv).mul_add(fdy, g3[k]);
-            div_r[k] -= blk.vol[k] * r2 * f;
-            if shift {
-                gcx[k] = blk.vol[k].mul_add(fdx, gcx[k]);
-                gcy[k] = blk.vol[k].mul_add(fdy, gcy[k]);
-            }
-            let mu = (p.h * v_dot_r * inv_r2eta).abs();
-            mu_max[k] = mu_max[k].max(if inside { mu } else { 0.0 });
-            if xsph {
-                let wx = xsph::pair_weight(p.xsph_epsilon, mass * blk.fluid[k], a.rho, blk.rho[k], w);
-                xs_u[k] -= wx * du;
-                xs_v[k] -= wx * dv;
-            }
+            let geo = lane_geometry::<Real, K>(&centre, blk.dx[k], blk.dy[k], blk.rho[k]);
+            lane_terms::<Real, LANES, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, EXTRAS>(&centre, &blk, k, geo, &mut acc);
         }
     }
-    let sum = |v: [Real; LANES]| v.iter().sum::<Real>();
-    let mut out = Rates {
-        ax: sum(ax) + p.gravity[0] + p.body_force[0],
-        ay: sum(ay) + p.gravity[1] + p.body_force[1],
-        drho: sum(drho),
-        vx: a.u + sum(xs_u),
-        vy: a.v + sum(xs_v),
-        grad: [sum(g0), sum(g1), sum(g2), sum(g3)],
-        div_r: sum(div_r),
-        mu_max: mu_max.iter().cloned().fold(0.0, Real::max),
-        shift: [0.0; 2],
-    };
-    if let Some(d) = p.drag {
-        out.ax += bed::drag::acceleration(a.y, a.u, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
-    }
-    if shift {
-        shifting::apply(p.shift_ah, p.shift_surface, !p.shift_continuity, a.u, a.v, [sum(gcx), sum(gcy)], &mut out);
-    }
-    out
+    acc.finish(p, a.y, a.u, a.v)
 }
