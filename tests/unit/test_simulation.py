@@ -169,14 +169,22 @@ def test_mdbc_is_refused_for_a_tank_with_the_field_named():
         Simulation(case)
 
 
-def test_shift_in_the_continuity_is_refused_in_mixed_precision_with_the_field_named():
-    # The mixed loop's 64-byte neighbour record has no room for the shift velocity.
-    from flumesph.errors import CaseError
+def test_the_shift_in_the_continuity_runs_in_mixed_precision_as_in_f64():
+    # Every option works in both precisions: the mixed loop gathers the shift velocities
+    # beside its 64-byte records. Over 40 steps the two stay at f32 rounding of each other.
+    import numpy as np
 
-    case = Case.preset("condition-1").with_overrides({
-        "numerics.dx": 0.003, "numerics.shifting": 2.0, "numerics.shifting_continuity": True, "numerics.precision": "mixed"})
-    with pytest.raises(CaseError, match=r"numerics\.shifting_continuity.*f64"):
-        Simulation(case)
+    base = Case.preset("condition-1").with_overrides({
+        "numerics.dx": 0.003, "domain.length": 0.06, "numerics.shifting": 2.0, "numerics.shifting_continuity": True, "numerics.threads": 1})
+    runs = {}
+    for precision in ("f64", "mixed"):
+        sim = Simulation(base.with_overrides({"numerics.precision": precision}))
+        sim._solver.step(40)
+        runs[precision] = sim.particles()
+    a, b = runs["f64"], runs["mixed"]
+    fluid = ~a["is_wall"].astype(bool)
+    assert abs(b["u"][fluid].mean() / a["u"][fluid].mean() - 1) < 1e-5
+    assert np.max(np.abs(b["rho"] - a["rho"])) < 1e-4 * 1000.0
 
 
 def test_progress_bar_shows_the_step_rate_once_separated():

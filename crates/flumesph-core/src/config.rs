@@ -434,12 +434,6 @@ impl SolverConfig {
                 ));
             }
         }
-        if self.shifting_continuity && self.precision == Precision::Mixed {
-            return Err(CoreError::config(
-                "numerics.shifting_continuity",
-                "is available with numerics.precision = \"f64\" only (the mixed loop's 64-byte record has no room for the shift velocity)",
-            ));
-        }
         if self.mixing_length.depth_update_interval == 0 {
             return Err(CoreError::config(
                 "turbulence.depth_update_interval",

@@ -115,6 +115,29 @@ fn mixed_precision_matches_the_f64_reference() {
             let dvx = s64.iter().zip(&s32).zip(&p.u).map(|((a, b), u)| ((a.vx - u) - (b.vx - u)).abs()).fold(0.0, Real::max);
             let sx = rms(s64.iter().zip(&p.u).map(|(a, u)| a.vx - u));
             assert!(dvx < 1e-5 * sx, "shift vx: {dvx:.2e} of rms {sx:.2e}");
+            // With the shift in the continuity (shift velocities of a previous evaluation on
+            // the particles), the continuity sums of fluid and walls follow the f64 loop too.
+            let mut pc = ps;
+            pc.shift_continuity = true;
+            let mut q = p.clone();
+            for i in 0..q.len() {
+                if q.kind[i] == ParticleKind::Fluid {
+                    (q.shift_u[i], q.shift_v[i]) = (2e-3 * (3.0 * q.y[i] / dx).sin(), 1e-3 * (2.0 * q.x[i] / dx).cos());
+                }
+            }
+            let (mut q64, mut q32) = (Vec::new(), forces::mixed::MixedData::default());
+            forces::pack(&q, s.eos(), &mut q64);
+            forces::mixed::pack(&q, s.eos(), &mut q32);
+            let (mut c64, mut c32, mut off) = (Vec::new(), Vec::new(), Vec::new());
+            forces::evaluate(&pc, &list, &q64[..], &mut c64);
+            forces::evaluate(&pc, &list, &q32, &mut c32);
+            forces::evaluate(&ps, &list, &q64[..], &mut off);
+            let term = rms(c64.iter().zip(&off).map(|(a, b)| a.drho - b.drho));
+            let scale = rms(c64.iter().map(|r| r.drho));
+            assert!(term > 1e-3 * scale, "the shift term is not in the sum ({term:.2e} of {scale:.2e})");
+            let worst = c64.iter().zip(&c32).map(|(a, b)| (a.drho - b.drho).abs()).fold(0.0, Real::max) / scale;
+            eprintln!("{kind:?} periodic={periodic} shift in continuity drho: max error {worst:.2e} of rms");
+            assert!(worst < 1e-5, "{kind:?} periodic={periodic} shift in continuity drho: max error {worst:.2e} of rms");
         }
     }
 }

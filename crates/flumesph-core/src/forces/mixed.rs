@@ -57,11 +57,14 @@ pub struct Packed32 {
     pub f: [f32; 16],
 }
 
-/// The mixed-precision data: the f32 records and each particle's f64 (x, y, u, v).
+/// The mixed-precision data: the f32 records, each particle's f64 (x, y, u, v), and its
+/// shift velocity of the last evaluation (numerics.shifting_continuity; zero otherwise),
+/// kept beside the 64-byte records.
 #[derive(Debug, Clone, Default)]
 pub struct MixedData {
     pub recs: Vec<Packed32>,
     pub exact: Vec<[Real; 4]>,
+    pub shift: Vec<[Real; 2]>,
 }
 
 #[inline(always)]
@@ -75,6 +78,8 @@ pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData) {
     let n = particles.len();
     data.recs.resize(n, Packed32::default());
     data.exact.resize(n, [0.0; 4]);
+    data.shift.clear();
+    data.shift.extend(particles.shift_u.iter().zip(&particles.shift_v).map(|(&u, &v)| [u, v]));
     data.recs.par_iter_mut().zip(data.exact.par_iter_mut()).enumerate().for_each(|(i, (d, e))| {
         let rho = particles.rho[i];
         let inv_rho2 = 1.0 / (rho * rho);
@@ -194,7 +199,9 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let recs = &data.recs;
     let af = &recs[a].f;
     let rho0 = p.rho0 as f32;
-    let centre = Centre::new(p, af[U], af[V], [rho0 + af[RHO], af[RHO]], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]], [0.0; 2]);
+    let shift_rho = p.shift_ah > 0.0 && p.shift_continuity;
+    let shift_of = |i: usize| if shift_rho { [data.shift[i][0] as f32, data.shift[i][1] as f32] } else { [0.0; 2] };
+    let centre = Centre::new(p, af[U], af[V], [rho0 + af[RHO], af[RHO]], af[PRHO2], af[TENS], af[C], [af[TXX], af[TXY], af[TYY]], shift_of(a));
     let mut acc = Acc::<f32, L>::new();
     let (lh, ll, half) = period_hi_lo(p);
     let (axh, axl, ayh, ayl) = (af[XH], af[XL], af[YH], af[YL]);
@@ -224,8 +231,8 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
             txy: col[TXY],
             tyy: col[TYY],
             fluid: col[FLUID],
-            su: [0.0; L],
-            sv: [0.0; L],
+            su: std::array::from_fn(|k| chunk.get(k).map_or(0.0, |&b| shift_of(b as usize)[0])),
+            sv: std::array::from_fn(|k| chunk.get(k).map_or(0.0, |&b| shift_of(b as usize)[1])),
         }
     };
     // Two passes over groups of G blocks: first every block's gather and kernel geometry
@@ -431,6 +438,10 @@ impl PairData for MixedData {
     /// The 16-lane loop where the build targets AVX-512F, the 8-lane vector loop where it
     /// has AVX2 and FMA only, else the portable 8-lane one (`PAIR_LOOP` names the choice).
     fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
+        if p.shift_ah > 0.0 && p.shift_continuity {
+            // the shift in the continuity gathers the shift velocities: the portable loop
+            return lanes8_fn(p);
+        }
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
         {
             pick_terms!(fluid_particle_wide::<crate::lane::x16::F32x16>, p)
@@ -449,6 +460,7 @@ impl PairData for MixedData {
     #[inline(always)]
     fn wall(&self, p: &PairParams, a: usize, nbrs: &[u32]) -> Rates {
         let ea = &self.exact[a];
+        let shift_rho = p.shift_ah > 0.0 && p.shift_continuity;
         let mut drho = 0.0;
         for &b in nbrs {
             let eb = &self.exact[b as usize];
@@ -459,8 +471,9 @@ impl PairData for MixedData {
                 continue;
             }
             let f = p.kernel.f(r2.sqrt());
-            // v_a = 0 for a wall.
-            drho += self.recs[b as usize].f[MASS] as Real * (-eb[2] * dx - eb[3] * dy) * f;
+            // v_a = 0 for a wall; a fluid neighbour moves at v_b + u_s,b (numerics.shifting_continuity).
+            let (ub, vb) = if shift_rho { (eb[2] + self.shift[b as usize][0], eb[3] + self.shift[b as usize][1]) } else { (eb[2], eb[3]) };
+            drho += self.recs[b as usize].f[MASS] as Real * (-ub * dx - vb * dy) * f;
         }
         Rates { drho, ..Rates::default() }
     }
