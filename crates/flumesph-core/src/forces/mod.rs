@@ -137,6 +137,7 @@ pub struct DragParams {
 
 impl PairParams {
     pub fn new(config: &SolverConfig, kernel: Kernel) -> Self {
+        let (diffusion, diffusion_hyd) = molteni_colagrossi_2009::coefficients(config);
         let drag = config.bed_drag.enabled.then(|| DragParams {
             diameter: config.bed_drag.sphere_diameter,
             roughness_height: config.bed_drag.roughness_height,
@@ -174,8 +175,8 @@ impl PairParams {
             body_force: config.body_force,
             drag,
             rho0: config.rho0,
-            diffusion: molteni_colagrossi_2009::coefficients(config).0,
-            diffusion_hyd: molteni_colagrossi_2009::coefficients(config).1,
+            diffusion,
+            diffusion_hyd,
         }
     }
 }

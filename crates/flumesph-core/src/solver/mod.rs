@@ -507,9 +507,8 @@ impl Solver {
         self.list.chunks = saved.chunks;
         self.depths.bins = saved.column_depths;
         self.depths.width = saved.column_width;
-        if self.periodic.length.is_none() && !self.depths.bins.is_empty() {
-            // the bins start at the lowest particle x, a wall's, which does not move
-            self.depths.x0 = self.particles.x.iter().cloned().fold(Real::INFINITY, Real::min);
+        if !self.depths.bins.is_empty() {
+            self.depths.x0 = ColumnDepths::origin(&self.particles, self.periodic.length);
         }
         self.motion_bounds = saved.motion_bounds;
         // The rates of the last evaluation are not part of the state: every step starts

@@ -28,14 +28,12 @@ impl ColumnDepths {
     /// Recomputes the bins from the particles: the highest fluid particle of each bin plus
     /// half a row spacing, `half_dy`.
     pub fn update(&mut self, particles: &Particles, periodic_length: Option<Real>, half_dy: Real) {
-        let (x0, nbins) = match periodic_length {
-            Some(l) => (0.0, ((l / self.width).floor() as usize).max(1)),
+        let x0 = Self::origin(particles, periodic_length);
+        let nbins = match periodic_length {
+            Some(l) => ((l / self.width).floor() as usize).max(1),
             None => {
-                let (a, b) = particles
-                    .x
-                    .iter()
-                    .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-                (a, (((b - a) / self.width).floor() as usize + 1).max(1))
+                let b = particles.x.iter().cloned().fold(Real::NEG_INFINITY, Real::max);
+                (((b - x0) / self.width).floor() as usize + 1).max(1)
             }
         };
         if let Some(l) = periodic_length {
@@ -54,6 +52,15 @@ impl ColumnDepths {
             half_dy,
             &mut self.bins,
         );
+    }
+
+    /// x of the first bin's left edge, m: 0 in a periodic domain, the lowest particle x in a
+    /// closed one (a wall's, which does not move).
+    pub fn origin(particles: &Particles, periodic_length: Option<Real>) -> Real {
+        match periodic_length {
+            Some(_) => 0.0,
+            None => particles.x.iter().cloned().fold(Real::INFINITY, Real::min),
+        }
     }
 
     /// The depth of the column at x, or `fallback` before the first update.
