@@ -10,7 +10,8 @@ from flumesph.validation import hydrostatic_error, incline_error, poiseuille_err
 
 # The exact solutions are checked with both time integrators where both apply, to the same
 # tolerance: the solutions do not depend on the scheme, so neither may the errors beyond
-# their bounds. The viscous benchmarks are refused for Verlet (see the last test).
+# their bounds. On the viscous benchmarks Δt sits at the viscous bound, so Verlet's steps
+# are all corrective there (numerics.md, "Verlet").
 INTEGRATORS = pytest.mark.parametrize("integrator", ["predictor-corrector", "verlet"])
 
 
@@ -18,7 +19,8 @@ def preset(name, integrator):
     return Case.preset(name).with_overrides({"numerics.integrator": integrator})
 
 
-def test_poiseuille_matches_the_series_solution(integrator="predictor-corrector"):
+@INTEGRATORS
+def test_poiseuille_matches_the_series_solution(integrator):
     case = preset("poiseuille", integrator)
     sim = Simulation(case)
     F, L, nu = case["body_force.x"], case["domain.height"], case["fluid.viscosity"]
@@ -36,7 +38,8 @@ def test_poiseuille_matches_the_series_solution(integrator="predictor-corrector"
     assert max(errors.values()) < 0.03, errors
 
 
-def test_incline_matches_the_laminar_profile(integrator="predictor-corrector"):
+@INTEGRATORS
+def test_incline_matches_the_laminar_profile(integrator):
     case = preset("incline", integrator)
     sim = Simulation(case)
     H = round(case["domain.depth"] / case["numerics.dx"]) * case["numerics.dx"]
@@ -80,15 +83,3 @@ def test_still_water_is_hydrostatic(integrator, diffusion):
     top = y > np.percentile(y, 97)
     assert np.ptp(y[top]) < 2 * case["numerics.dx"]
     assert np.hypot(p["u"][fluid], p["v"][fluid]).max() < 0.03
-
-
-@pytest.mark.parametrize("name", ["poiseuille", "incline"])
-def test_verlet_is_refused_where_viscosity_limits_the_step(name):
-    """Leapfrog amplifies diffusion by ≈ 1 + Δt/Δt_ν per step between corrective steps. With
-    the check switched off these two benchmarks blew up (incline: density out of band at step
-    93) or failed the 2 % bound on v; the solver refuses them with a message that names the
-    field and the remedy."""
-    from flumesph.errors import CaseError
-
-    with pytest.raises(CaseError, match="numerics.integrator"):
-        Simulation(preset(name, "verlet"))

@@ -22,7 +22,10 @@ use crate::Real;
 /// right after a resume are those of the uninterrupted run. Older formats still read: with
 /// zero shift velocities (02), and with those two observables zero until the next step.
 /// Format 05 holds the configuration as JSON in place of the digest (same arrays as 04).
-const MAGIC: &[u8; 8] = b"FSPHCK05";
+/// Format 06 adds the Verlet steps since the last corrective step at the end (before it,
+/// corrective steps fell on the multiples of numerics.verlet_interval: steps mod interval).
+const MAGIC: &[u8; 8] = b"FSPHCK06";
+const MAGIC_05: &[u8; 8] = b"FSPHCK05";
 const MAGIC_04: &[u8; 8] = b"FSPHCK04";
 const MAGIC_03: &[u8; 8] = b"FSPHCK03";
 const MAGIC_02: &[u8; 8] = b"FSPHCK02";
@@ -236,6 +239,7 @@ impl Solver {
         w.f64(s.column_width);
         w.f64(s.motion_bounds.0);
         w.f64(s.motion_bounds.1);
+        w.u64(s.since_corrective);
         w.0
     }
 
@@ -244,7 +248,7 @@ impl Solver {
     pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), CoreError> {
         let mut r = Reader { data: bytes, at: 0 };
         let magic = r.take(8).map_err(|_| corrupt("too short"))?;
-        let n_arrays = if magic == MAGIC || magic == MAGIC_04 {
+        let n_arrays = if magic == MAGIC || magic == MAGIC_05 || magic == MAGIC_04 {
             STATE_ARRAYS + 5
         } else if magic == MAGIC_03 {
             STATE_ARRAYS
@@ -253,7 +257,7 @@ impl Solver {
         } else {
             return Err(corrupt("wrong magic"));
         };
-        if magic == MAGIC {
+        if magic == MAGIC || magic == MAGIC_05 {
             check_stored_config(r.bytes(usize::MAX / 8)?, &self.config)?;
         } else if r.u64()? != config_digest(self) {
             return Err(CoreError::Checkpoint(
@@ -311,6 +315,7 @@ impl Solver {
         let surface_bins = r.f64s(usize::MAX / 8)?;
         let bin_width = r.f64()?;
         let mb = (r.f64()?, r.f64()?);
+        let since_corrective = if magic == MAGIC { r.u64()? } else { steps % self.config.verlet_interval as u64 };
         if r.at != bytes.len() {
             return Err(corrupt("trailing bytes"));
         }
@@ -341,6 +346,7 @@ impl Solver {
             column_depths: surface_bins,
             column_width: bin_width,
             motion_bounds: mb,
+            since_corrective,
         });
         if let [g0, g1, g2, g3, div_r] = &observables[..] {
             self.restore_observables([g0, g1, g2, g3], div_r);

@@ -1,6 +1,6 @@
 //! The same bits however the work is split: serial and parallel runs, and a run restored
 //! from a checkpoint against the uninterrupted one.
-use flumesph_core::config::{FilterKind, IntegratorKind, KernelKind};
+use flumesph_core::config::{FilterKind, IntegratorKind, KernelKind, ViscosityKind};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{Particles, Real, Solver};
 
@@ -48,14 +48,17 @@ fn a_restored_checkpoint_continues_with_the_same_bits() {
     // multiple of the filter, depth or Verlet intervals), continue both the original and a
     // fresh solver loaded from the bytes.
     for integrator in [IntegratorKind::PredictorCorrector, IntegratorKind::Verlet] {
-        restored_checkpoint_case(integrator, false);
+        restored_checkpoint_case(integrator, false, false);
     }
+    // where the viscous bound shortens Verlet's corrective interval, the steps since the
+    // last corrective step are carried state (they are not the step count mod the interval)
+    restored_checkpoint_case(IntegratorKind::Verlet, false, true);
     // with the shift in the continuity equation, the last evaluation's shift velocities
     // are carried state too
-    restored_checkpoint_case(IntegratorKind::Verlet, true);
+    restored_checkpoint_case(IntegratorKind::Verlet, true, false);
 }
 
-fn restored_checkpoint_case(integrator: IntegratorKind, shift_continuity: bool) {
+fn restored_checkpoint_case(integrator: IntegratorKind, shift_continuity: bool, viscous: bool) {
     let dx = 1.0e-3;
     let mut c = config_all_terms(dx, KernelKind::CubicSpline);
     if shift_continuity {
@@ -71,11 +74,19 @@ fn restored_checkpoint_case(integrator: IntegratorKind, shift_continuity: bool) 
     c.bed_drag.roughness_height = 0.004;
     c.integrator = integrator;
     c.verlet_interval = 10;
+    if viscous {
+        (c.viscosity, c.nu) = (ViscosityKind::Laminar, 1.5e-2);
+    }
     let spec = GeometrySpec::Flume { length: 0.04, depth: 0.015 };
     let init = InitialVelocity::Uniform { u: 0.1 };
     let mut a = Solver::from_geometry(c.clone(), &spec, 2, &init).unwrap();
     for _ in 0..23 {
         a.step().unwrap();
+    }
+    if viscous {
+        let bound = flumesph_core::timestep::viscous_bound(c.h, c.nu);
+        let interval = (bound / a.dt).floor();
+        assert!((2.0..10.0).contains(&interval), "the viscous bound does not set the interval between 2 and 10 steps: Δt {} against Δt_ν {bound}", a.dt);
     }
     let bytes = a.save_state();
     let mut other = c.clone();

@@ -3,7 +3,6 @@
 use rayon::prelude::*;
 
 use super::Solver;
-use crate::config::IntegratorKind;
 use crate::error::CoreError;
 use crate::state::ParticleKind;
 use crate::{timestep, Real};
@@ -103,24 +102,12 @@ impl Solver {
     }
 
     /// Verlet's leapfrog form amplifies diffusion: the stiffest viscous mode grows by about
-    /// 1 + Δt/Δt_ν per step between corrective steps (Δt_ν the viscous bound), so the
-    /// scheme is refused unless verlet_interval · Δt ≤ Δt_ν (growth ≲ e between corrective
-    /// steps). Flume flows at c₀ = 60 m/s sit near 0.15; viscous benchmarks near 50.
-    pub(super) fn check_verlet(&self) -> Result<(), CoreError> {
-        let n = self.config.verlet_interval as Real;
-        if self.config.integrator == IntegratorKind::Verlet && n * self.dt > self.viscous_dt {
-            return Err(CoreError::config(
-                "numerics.integrator",
-                format!(
-                    "\"verlet\" is unstable where viscosity limits the time step: numerics.verlet_interval × Δt = {} × {:.3e} s exceeds the viscous bound {:.3e} s (the leapfrog form amplifies diffusion between corrective steps); use \"predictor-corrector\" or a numerics.verlet_interval ≤ {}",
-                    self.config.verlet_interval,
-                    self.dt,
-                    self.viscous_dt,
-                    (self.viscous_dt / self.dt).floor().max(1.0)
-                ),
-            ));
-        }
-        Ok(())
+    /// 1 + Δt/Δt_ν per step between corrective steps (Δt_ν the viscous bound). The steps
+    /// between corrective steps are therefore numerics.verlet_interval or Δt_ν/Δt, whichever
+    /// is fewer (growth ≲ e between corrective steps, and at least one step).
+    pub(super) fn corrective_interval(&self) -> u64 {
+        let bound = (self.viscous_dt / self.dt).floor().max(1.0);
+        (self.config.verlet_interval as u64).min(if bound < u64::MAX as Real { bound as u64 } else { u64::MAX })
     }
 
     /// The error for broken particle i: non-finite values, density out of band, or

@@ -62,6 +62,8 @@ pub struct Solver {
     motion_bounds: (Real, Real),
     /// The viscous Δt bound at the last Δt pass, s.
     viscous_dt: Real,
+    /// Verlet: steps since the last corrective step (0 before the first step).
+    since_corrective: u64,
     pool: Threads,
     mdbc: crate::boundary::modified::Scratch,
 }
@@ -167,6 +169,7 @@ impl Solver {
             bounds,
             motion_bounds: (0.0, 0.0),
             viscous_dt: Real::INFINITY,
+            since_corrective: 0,
             pool,
             mdbc: Default::default(),
         };
@@ -179,7 +182,6 @@ impl Solver {
             solver.apply_scan(&scan);
             // The first step's reach check: speeds are known, accelerations from here.
         });
-        solver.check_verlet()?;
         Ok(solver)
     }
 
@@ -375,7 +377,8 @@ impl Solver {
             IntegratorKind::Verlet => {
                 self.evaluate();
                 let t = Instant::now();
-                let corrective = self.steps % self.config.verlet_interval as u64 == 0;
+                let corrective = self.since_corrective == 0 || self.since_corrective >= self.corrective_interval();
+                self.since_corrective = if corrective { 1 } else { self.since_corrective + 1 };
                 let walls = self.config.boundary == BoundaryKind::Dynamic;
                 verlet::advance(&mut self.particles, &self.rates, dt, corrective, &self.eos, self.periodic, walls);
                 self.times.integrate += t.elapsed().as_secs_f64();
@@ -395,7 +398,6 @@ impl Solver {
         }
         self.apply_scan(&scan);
         self.times.checks += t.elapsed().as_secs_f64();
-        self.check_verlet()?;
         if !(self.dt >= self.config.dt_min) {
             return Err(CoreError::Instability {
                 time: self.time,
@@ -496,6 +498,7 @@ impl Solver {
             column_depths: self.depths.bins.clone(),
             column_width: self.depths.width,
             motion_bounds: self.motion_bounds,
+            since_corrective: self.since_corrective,
         }
     }
 
@@ -511,6 +514,7 @@ impl Solver {
             self.depths.x0 = ColumnDepths::origin(&self.particles, self.periodic.length);
         }
         self.motion_bounds = saved.motion_bounds;
+        self.since_corrective = saved.since_corrective;
         // The rates of the last evaluation are not part of the state: every step starts
         // with an evaluation. Keep the buffer sized.
         self.rates.resize(self.particles.len(), Rates::default());
@@ -540,4 +544,6 @@ pub(crate) struct Internals {
     pub column_width: Real,
     /// (max fluid speed, max fluid acceleration) at the last Δt pass.
     pub motion_bounds: (Real, Real),
+    /// Verlet: steps since the last corrective step.
+    pub since_corrective: u64,
 }
