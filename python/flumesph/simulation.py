@@ -50,6 +50,7 @@ class Simulation:
         self.out = Path(out) if out is not None else None
         self.timeseries = TimeSeries()
         self.status = "created"
+        self.error: str | None = None  # what stopped the run, where status is "unstable" or "failed"
         self.wall_time_s = 0.0
         self._snapshots: list[tuple[float, str]] = []
         # σ the surface gauges read on still water at this Δx (m), set when a run completes
@@ -292,7 +293,7 @@ class Simulation:
             self._lock = (self._lock or RunLock(self.out)).acquire()
         bar = _progress_bar(t_end, self.time) if progress else None
         last_flush = _time.perf_counter()
-        self.status = "running"
+        self.status, self.error = "running", None
         reached_end = False
         try:
             with self._stop_safely():
@@ -324,9 +325,18 @@ class Simulation:
             self.checkpoint()
             self._finish()
             raise
-        except InstabilityError:
-            self.status = "unstable"
+        except InstabilityError as e:
+            self.status, self.error = "unstable", str(e)
             self._finish()
+            raise
+        except Exception as e:
+            # any other stop (a refused input found mid-run, a full disk): the summary says
+            # so, not "running"
+            self.status, self.error = "failed", f"{type(e).__name__}: {e}"
+            try:
+                self._finish()
+            except Exception:
+                pass
             raise
         finally:
             if bar is not None:
@@ -405,6 +415,7 @@ class Simulation:
         out: dict[str, Any] = {
             "case": self.case.name,
             "status": self.status,
+            "error": self.error,
             "n_fluid": self.n_fluid,
             "n_wall": self.n_wall,
             "steps": self.steps,

@@ -1,5 +1,6 @@
 """Bad input of any kind gives one clear line and exit 2; one run per directory; a case
 too big for the machine is refused before anything is allocated; each message once."""
+import json
 import os
 import signal
 import subprocess
@@ -202,6 +203,24 @@ def test_the_instability_message_and_its_hint_come_once_each(tmp_path):
     assert lines[1].startswith("error: instability at t = ") and "particle" in lines[1] and "dt_min" not in lines[1]
     assert lines[2] == "hint: the time step fell below numerics.dt_min = 5e-1 s; lower numerics.cfl or raise fluid.sound_speed"
     assert len(lines) == 3
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["status"] == "unstable" and summary["error"].startswith("instability at t = ")
+
+
+def test_a_run_stopped_by_another_error_says_failed_and_why(tmp_path):
+    case = Case.preset("flume").with_overrides({"domain.length": 0.03, "domain.depth": 0.012, "numerics.dx": 0.002, "time.t_end": 0.05})
+    sim = Simulation(case, out=tmp_path / "r")
+
+    def full_disk():
+        raise OSError(28, "No space left on device")
+
+    sim._snapshot = full_disk  # the first snapshot falls due at t = 0
+    with pytest.raises(OSError):
+        sim.run()
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert (summary["status"], summary["error"]) == ("failed", "OSError: [Errno 28] No space left on device")
+    ok = Simulation(case, out=tmp_path / "ok")
+    assert ok.run()["error"] is None
 
 
 def test_a_bad_case_and_an_interrupted_run_say_each_thing_once(tmp_path):
