@@ -6,9 +6,11 @@
     flumesph validate [--quick]
     flumesph bench [--case CASE] [--steps N]
     flumesph column CASE [--set KEY=VALUE ...] [--points N]
+    flumesph sweep SWEEP.toml [--scheduler ADDRESS] [--workers N] [--threads-per-run K] [--out DIR]
 
 Exit status: 0 success, 2 bad input (case, arguments, run directory), 3 blow-up,
-130 interrupted (Ctrl-C / SIGTERM), 1 anything unexpected.
+130 interrupted (Ctrl-C / SIGTERM), 1 anything unexpected; `sweep` exits 3 when a run did
+not complete (each run's error is in DIR/sweep.csv).
 """
 from __future__ import annotations
 
@@ -60,6 +62,14 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("case")
     c.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
     c.add_argument("--points", type=int, default=101, help="profile points in the JSON (default 101)")
+    sw = sub.add_parser("sweep", help="many runs on Dask: a grid or a list of overrides of one base case")
+    sw.add_argument("sweep", help="the sweep file (TOML: base, then [grid] or [[runs]]; docs/user-guide.md)")
+    sw.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: a local cluster)")
+    sw.add_argument("--workers", type=int, help="local cluster: worker processes, one run each at a time (default: cores / threads per run)")
+    sw.add_argument("--threads-per-run", type=int, default=1, help="solver threads of each run (numerics.threads; default 1)")
+    sw.add_argument("--out", help="where the run directories and the tables go (default runs/SWEEP-NAME)")
+    sw.add_argument("--no-progress", action="store_true", help="no progress line")
+    sw.add_argument("--no-report", action="store_true", help="do not write DIR/report at the end")
     rep = sub.add_parser("report", help="write DIR/report/index.html")
     rep.add_argument("dir")
     v = sub.add_parser("validate", help="run the validation set and print the table")
@@ -202,9 +212,33 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweep import load_sweep, run_sweep
+
+    sweep = load_sweep(args.sweep)
+    out = Path(args.out) if args.out else Path("runs") / sweep.name
+    df = run_sweep(sweep, out, scheduler=args.scheduler, workers=args.workers, threads_per_run=args.threads_per_run, progress=not args.no_progress)
+    if not args.no_report:
+        from .sweep_report import write_sweep_report
+
+        print(write_sweep_report(out), file=sys.stderr)
+    bad = df[~df["status"].isin(["completed"])]
+    print(f"{out / 'sweep.csv'}: {len(df) - len(bad)} of {len(df)} runs completed")
+    for name, row in bad.iterrows():
+        print(f"{name}: {row['status']}: {row['error']}", file=sys.stderr)
+    print(out)
+    return EXIT_UNSTABLE if len(bad) else 0
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from .report import write_report
+    from .sweep import is_sweep_directory
 
+    if is_sweep_directory(args.dir):
+        from .sweep_report import write_sweep_report
+
+        print(write_sweep_report(args.dir))
+        return 0
     print(write_report(args.dir))
     return 0
 
@@ -218,6 +252,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "column": _cmd_column,
         "report": _cmd_report,
         "validate": _cmd_validate,
+        "sweep": _cmd_sweep,
     }
     try:
         return commands[args.command](args)

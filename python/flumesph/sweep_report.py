@@ -1,0 +1,187 @@
+"""`flumesph report DIR` on a sweep directory: DIR/report/index.html with a link to each
+run's report, each summary number against each swept parameter (with its 95 % interval),
+simulated against measured U and h_w where the runs have Table 1 values (the column model
+beside them), and the runs' profiles and U(t) overlaid."""
+from __future__ import annotations
+
+import html
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .errors import OutputError
+from .output import write_atomic
+from .report import _plt, _save, write_report
+
+# (column, label) of the numbers drawn against each swept parameter
+METRICS = [
+    ("depth_averaged_velocity_ms", "U, m/s"),
+    ("water_depth_mm", "h_w, mm"),
+    ("velocity_msep_pct", "MSEP against the log law, %"),
+    ("fitted_ks_mm", "fitted k_s, mm"),
+    ("bed_shear_stress_pa", "τ_b, Pa"),
+    ("surface_sigma_mm", "surface σ, mm"),
+]
+CI = {"depth_averaged_velocity_ms": "depth_averaged_velocity_ci95_ms", "water_depth_mm": "water_depth_ci95_mm"}
+
+
+def _numeric(values) -> bool:
+    try:
+        np.asarray(values, dtype=float)
+        return True
+    except (TypeError, ValueError):
+        return False
+
+
+def _against(df, parameter, plt, path):
+    metrics = [(c, label) for c, label in METRICS if c in df and np.isfinite(df[c].astype(float)).any()]
+    if not metrics:
+        return None
+    x_raw = df[parameter]
+    numeric = _numeric(x_raw)
+    x = x_raw.astype(float).to_numpy() if numeric else np.arange(len(df))
+    cols = min(3, len(metrics))
+    rows = math.ceil(len(metrics) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.3 * rows), squeeze=False)
+    for ax, (c, label) in zip(axes.flat, metrics):
+        y = df[c].astype(float).to_numpy()
+        err = df[CI[c]].astype(float).to_numpy() if c in CI and CI[c] in df else None
+        order = np.argsort(x) if numeric else np.arange(len(x))
+        ax.errorbar(x[order], y[order], yerr=None if err is None else err[order], fmt="o-" if numeric else "o", capsize=3, label="SPH (95 % CI)")
+        if c == "depth_averaged_velocity_ms" and "column_velocity_ms" in df:
+            ax.plot(x[order], df["column_velocity_ms"].astype(float).to_numpy()[order], "s--", mfc="none", label="column model")
+            ax.legend(fontsize=7)
+        ax.set_ylabel(label)
+        ax.set_xlabel(parameter)
+        if not numeric:
+            ax.set_xticks(x, [str(v) for v in x_raw], rotation=45, ha="right", fontsize=7)
+    for ax in list(axes.flat)[len(metrics):]:
+        ax.axis("off")
+    fig.suptitle(f"the runs' numbers against {parameter}")
+    return _save(fig, path)
+
+
+def _table1(df, plt, path):
+    if "reference_velocity_ms" not in df or not np.isfinite(df["reference_velocity_ms"].astype(float)).any():
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4))
+    pairs = [("reference_velocity_ms", "depth_averaged_velocity_ms", "U, m/s"), ("reference_depth_mm", "water_depth_mm", "h_w, mm")]
+    for ax, (ref, sim, label) in zip(axes, pairs):
+        if ref not in df or sim not in df:
+            ax.axis("off")
+            continue
+        m, s = df[ref].astype(float).to_numpy(), df[sim].astype(float).to_numpy()
+        err = df[CI[sim]].astype(float).to_numpy() if CI[sim] in df else None
+        ax.errorbar(m, s, yerr=err, fmt="o", capsize=3, label="SPH (95 % CI)")
+        if sim == "depth_averaged_velocity_ms" and "column_velocity_ms" in df:
+            ax.plot(m, df["column_velocity_ms"].astype(float).to_numpy(), "s", mfc="none", label="column model")
+        for xi, yi, name in zip(m, s, df.index):
+            if np.isfinite(xi) and np.isfinite(yi):
+                ax.annotate(str(name).replace("condition-", ""), (xi, yi), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        ok = np.isfinite(m)
+        lo, hi = np.nanmin(m[ok]) * 0.9, np.nanmax(m[ok]) * 1.1
+        ax.plot([lo, hi], [lo, hi], "k:", lw=1, label="equal")
+        ax.set_xlabel(f"measured {label}")
+        ax.set_ylabel(f"simulated {label}")
+        ax.legend(fontsize=7)
+    fig.suptitle("simulated against measured (Table 1, Table 2)")
+    return _save(fig, path)
+
+
+def _profiles(directory: Path, names, plt, path):
+    import pandas as pd
+
+    found = [(n, pd.read_csv(directory / n / "profiles.csv")) for n in names if (directory / n / "profiles.csv").exists()]
+    if not found:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5), sharey=True)
+    for n, p in found:
+        line = axes[0].plot(p["u_ms"], 1e3 * p["y_m"], label=n)[0]
+        if "column_u_ms" in p:
+            axes[0].plot(p["column_u_ms"], 1e3 * p["y_m"], "--", color=line.get_color(), lw=0.8)
+        axes[1].plot(p["tau_pa"], 1e3 * p["y_m"], color=line.get_color())
+    axes[0].set_xlabel("u, m/s (dashed: column model)")
+    axes[0].set_ylabel("y, mm")
+    axes[1].set_xlabel("τ, Pa")
+    axes[0].legend(fontsize=6)
+    fig.suptitle("profiles over the statistics window")
+    return _save(fig, path)
+
+
+def _velocity_history(directory: Path, names, plt, path):
+    import pandas as pd
+
+    found = [(n, pd.read_csv(directory / n / "timeseries.csv")) for n in names if (directory / n / "timeseries.csv").exists()]
+    if not found:
+        return None
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for n, t in found:
+        ax.plot(t["time_s"], t["depth_averaged_velocity_ms"], label=n)
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("U, m/s")
+    ax.legend(fontsize=6)
+    ax.set_title("U(t) of each run")
+    return _save(fig, path)
+
+
+def _cell(v) -> str:
+    if isinstance(v, float):
+        return "–" if math.isnan(v) else f"{v:.4g}"
+    return html.escape(str(v))
+
+
+def write_sweep_report(directory: str | Path) -> Path:
+    """DIR/report/index.html of a sweep directory (and each completed run's own report)."""
+    import pandas as pd
+
+    from .sweep import Sweep
+
+    directory = Path(directory)
+    if not (directory / "sweep.csv").exists():
+        raise OutputError(f"{directory} is not a sweep directory (no sweep.csv)")
+    df = pd.read_csv(directory / "sweep.csv", index_col="run")
+    plan = Sweep.read_plan(directory)
+    out = directory / "report"
+    out.mkdir(exist_ok=True)
+    plt = _plt()
+    links = {}
+    for name in df.index:
+        if df.loc[name, "status"] == "completed" and (directory / name / "summary.json").exists():
+            try:
+                links[name] = write_report(directory / name).relative_to(directory)
+            except OutputError:
+                pass
+    figures = []
+    for i, p in enumerate(plan.parameters):
+        if p in df:
+            figures.append(_against(df, p, plt, out / f"against_{i}.png"))
+    figures.append(_table1(df, plt, out / "measured.png"))
+    done = [n for n in df.index if df.loc[n, "status"] == "completed"]
+    figures.append(_profiles(directory, done, plt, out / "profiles.png"))
+    figures.append(_velocity_history(directory, list(df.index), plt, out / "velocity_history.png"))
+    columns = ["status", *[p for p in plan.parameters if p in df], *[c for c in ("depth_averaged_velocity_ms", "depth_averaged_velocity_ci95_ms", "column_velocity_ms", "velocity_error_pct", "column_velocity_error_pct", "water_depth_mm", "velocity_msep_pct", "wall_time_s", "error") if c in df]]
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in ["run", *columns])
+    body = []
+    for name, row in df.iterrows():
+        link = f'<a href="../{links[name]}">{html.escape(name)}</a>' if name in links else html.escape(name)
+        body.append("<tr><td>" + link + "</td>" + "".join(f"<td>{_cell(row[c])}</td>" for c in columns) + "</tr>")
+    counts = df["status"].value_counts().to_dict()
+    imgs = "\n".join(f'<figure><img src="{p.name}" alt="{p.name}"><figcaption>{p.name}</figcaption></figure>' for p in figures if p is not None)
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>flumesph sweep: {html.escape(plan.name)}</title>
+<style>body{{font-family:sans-serif;max-width:1200px;margin:2em auto}}table{{border-collapse:collapse;font-size:90%}}td,th{{border:1px solid #ccc;padding:3px 6px}}figure{{display:inline-block;margin:8px}}img{{max-width:560px}}</style>
+</head><body>
+<h1>flumesph sweep: {html.escape(plan.name)}</h1>
+<p>{html.escape(plan.description)}</p>
+<p>{len(df)} runs: {', '.join(f'{v} {html.escape(str(k))}' for k, v in counts.items())}. Swept: {html.escape(', '.join(plan.parameters) or '–')}. All numbers: <a href="../sweep.csv">sweep.csv</a>, <a href="../sweep.nc">sweep.nc</a>.</p>
+<table><tr>{head}</tr>
+{''.join(body)}
+</table>
+<h2>Figures</h2>
+{imgs}
+</body></html>
+"""
+    path = out / "index.html"
+    write_atomic(path, page)
+    return path
