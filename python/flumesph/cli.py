@@ -6,6 +6,7 @@
     flumesph validate [--quick]
     flumesph bench [--case CASE] [--steps N]
     flumesph column CASE [--set KEY=VALUE ...] [--points N]
+    flumesph calibrate [REFERENCE.csv] [--parameter unit_width|drag_coefficient] [--json]
     flumesph sweep SWEEP.toml [--scheduler ADDRESS] [--workers N] [--threads-per-run K] [--out DIR]
 
 Exit status: 0 success, 2 bad input (case, arguments, run directory), 3 blow-up,
@@ -62,6 +63,10 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("case")
     c.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
     c.add_argument("--points", type=int, default=101, help="profile points in the JSON (default 101)")
+    cal = sub.add_parser("calibrate", help="fit the one global drag constant with the column model (least worst error in U)")
+    cal.add_argument("reference", nargs="?", help="CSV of measured conditions: name,water_depth_m,bed_slope,mean_velocity_ms,sphere_diameter_m,roughness_height_m (default: Table 1)")
+    cal.add_argument("--parameter", default="unit_width", choices=("unit_width", "drag_coefficient"), help="which constant to fit: bed.unit_width b (default) or bed.drag_coefficient C_d; the drag sees C_d/b")
+    cal.add_argument("--json", action="store_true", help="print one JSON object (parameter, value, errors_pct, worst_error_pct, floor_pct, ...)")
     sw = sub.add_parser("sweep", help="many runs on Dask: a grid or a list of overrides of one base case")
     sw.add_argument("sweep", help="the sweep file (TOML: base, then [grid] or [[runs]]; docs/user-guide.md)")
     sw.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: a local cluster)")
@@ -212,6 +217,15 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    from .calibrate import calibrate, read_reference, table1, text
+
+    refs = read_reference(args.reference) if args.reference else table1()
+    result = calibrate(refs, args.parameter)
+    print(json.dumps(result, indent=1) if args.json else text(result, refs))
+    return 0
+
+
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from .sweep import load_sweep, run_sweep
 
@@ -253,6 +267,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "report": _cmd_report,
         "validate": _cmd_validate,
         "sweep": _cmd_sweep,
+        "calibrate": _cmd_calibrate,
     }
     try:
         return commands[args.command](args)

@@ -13,14 +13,14 @@ Solved by shooting from the surface: for a trial surface velocity u_s, integrate
 down to the bed (du/dy from the quadratic τ/ρ = ν u' + l_m² u'|u'|, midpoint rule on a
 fine grid); u(0) grows monotonically with u_s (more drag carries more of the weight, so less
 shear remains below), so the root u(0) = 0 is bracketed and found by vectorised bisection
-(many trial u_s at once). About 0.1 s per case.
+(many trial u_s at once, and many cases at once in `solve_many`). About 0.1 s per case.
 """
 from __future__ import annotations
 
 import functools
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
@@ -114,13 +114,14 @@ def mixing_length(y: np.ndarray, depth: float, kappa: float, lam: float) -> np.n
     return _core.mixing_length(np.ascontiguousarray(y, dtype=np.float64), float(depth), float(kappa), float(lam))
 
 
-def _shear_rate(tau: np.ndarray, nu: float, lm2: np.ndarray | float) -> np.ndarray:
+def _shear_rate(tau: np.ndarray, nu: np.ndarray | float, lm2: np.ndarray | float) -> np.ndarray:
     """u' from τ/ρ = ν u' + l_m² u'|u'| (odd in τ)."""
     a = np.abs(tau)
     lm2 = np.asarray(lm2, dtype=float)
+    nu = np.asarray(nu, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         turb = (np.sqrt(nu * nu + 4.0 * lm2 * a) - nu) / (2.0 * lm2)
-    lam = a / nu if nu > 0 else np.full_like(a, np.inf)
+        lam = np.where(nu > 0, a / nu, np.inf)
     rate = np.where(lm2 > 0, turb, lam)
     return np.sign(tau) * rate
 
@@ -129,38 +130,56 @@ def _shear_rate(tau: np.ndarray, nu: float, lm2: np.ndarray | float) -> np.ndarr
 def solve(params: ColumnParameters, n: int = 2000, rho: float = 1000.0) -> ColumnSolution:
     """Steady profile u(y) on n intervals of [0, H]. Solved once per parameter set (the
     parameters are a frozen dataclass); the solution's arrays are shared, do not modify."""
-    p = params
-    if p.nu <= 0 and not p.turbulence and p.smagorinsky_length <= 0:
-        raise ValueError("the column model needs a laminar viscosity or a turbulence closure")
-    if p.gx <= 0:
-        raise ValueError(f"the column model needs a positive streamwise forcing (slope or body force), got {p.gx:g} m/s²")
-    H = p.depth
-    y = np.linspace(0.0, H, n + 1)
-    dy = H / n
-    ym = y[:-1] + 0.5 * dy  # midpoints
-    if p.turbulence:
-        lm2_nodes = mixing_length(y, H, p.kappa, p.lam) ** 2
-        lm2_mid = mixing_length(ym, H, p.kappa, p.lam) ** 2
-    else:  # Smagorinsky: constant C_s Δ; laminar: 0
-        lm2_nodes = np.full_like(y, p.smagorinsky_length**2)
-        lm2_mid = np.full_like(ym, p.smagorinsky_length**2)
-    cdrag_nodes = p.drag_coefficient * half_chord(y, 0.5 * p.sphere_diameter, p.roughness_height) / (p.drag_length * p.unit_width) if p.drag else np.zeros_like(y)
-    cdrag_mid = p.drag_coefficient * half_chord(ym, 0.5 * p.sphere_diameter, p.roughness_height) / (p.drag_length * p.unit_width) if p.drag else np.zeros_like(ym)
+    return solve_many((params,), n=n, rho=rho)[0]
+
+
+def solve_many(params: Sequence[ColumnParameters], n: int = 2000, rho: float = 1000.0) -> list[ColumnSolution]:
+    """`solve` for several parameter sets at once: the shooting runs on all of them together
+    (rows of one array), which costs about what one set does. Each row's arithmetic is the
+    one-set arithmetic, so the solutions are those of `solve` to the bit."""
+    for p in params:
+        if p.nu <= 0 and not p.turbulence and p.smagorinsky_length <= 0:
+            raise ValueError("the column model needs a laminar viscosity or a turbulence closure")
+        if p.gx <= 0:
+            raise ValueError(f"the column model needs a positive streamwise forcing (slope or body force), got {p.gx:g} m/s²")
+    m = len(params)
+    H = np.array([p.depth for p in params])
+    y = np.stack([np.linspace(0.0, p.depth, n + 1) for p in params])
+    dy = (H / n)[:, None]
+    ym = y[:, :-1] + 0.5 * dy  # midpoints
+
+    def lm2(p: ColumnParameters, yy: np.ndarray) -> np.ndarray:
+        if p.turbulence:
+            return mixing_length(yy, p.depth, p.kappa, p.lam) ** 2
+        return np.full_like(yy, p.smagorinsky_length**2)  # Smagorinsky: constant C_s Δ; laminar: 0
+
+    def cdrag(p: ColumnParameters, yy: np.ndarray) -> np.ndarray:
+        if not p.drag:
+            return np.zeros_like(yy)
+        return p.drag_coefficient * half_chord(yy, 0.5 * p.sphere_diameter, p.roughness_height) / (p.drag_length * p.unit_width)
+
+    lm2_nodes = np.stack([lm2(p, y[r]) for r, p in enumerate(params)])
+    lm2_mid = np.stack([lm2(p, ym[r]) for r, p in enumerate(params)])
+    cdrag_nodes = np.stack([cdrag(p, y[r]) for r, p in enumerate(params)])
+    cdrag_mid = np.stack([cdrag(p, ym[r]) for r, p in enumerate(params)])
+    gx = np.array([p.gx for p in params])[:, None]
+    nu = np.array([p.nu for p in params])[:, None]
 
     def shoot(us: np.ndarray, keep: bool = False):
-        """Integrate from the surface down for each trial surface velocity; returns u(0)."""
+        """Integrate from the surface down for each trial surface velocity (rows: parameter
+        sets, columns: trials); returns u(0)."""
         u = us.astype(float).copy()
         tau = np.zeros_like(u)  # τ/ρ
         us_rows = [u.copy()] if keep else None
         taus = [tau.copy()] if keep else None
         for k in range(n, 0, -1):
             # midpoint step from node k down to node k−1
-            s = p.gx - cdrag_nodes[k] * u * np.abs(u)
-            rate = _shear_rate(tau, p.nu, lm2_nodes[k])
+            s = gx - cdrag_nodes[:, k, None] * u * np.abs(u)
+            rate = _shear_rate(tau, nu, lm2_nodes[:, k, None])
             u_half = u - 0.5 * dy * rate
             tau_half = tau + 0.5 * dy * s
-            s_half = p.gx - cdrag_mid[k - 1] * u_half * np.abs(u_half)
-            rate_half = _shear_rate(tau_half, p.nu, lm2_mid[k - 1])
+            s_half = gx - cdrag_mid[:, k - 1, None] * u_half * np.abs(u_half)
+            rate_half = _shear_rate(tau_half, nu, lm2_mid[:, k - 1, None])
             u = u - dy * rate_half
             tau = tau + dy * s_half
             if keep:
@@ -170,31 +189,42 @@ def solve(params: ColumnParameters, n: int = 2000, rho: float = 1000.0) -> Colum
             return u, np.array(us_rows[::-1]), np.array(taus[::-1])
         return u
 
-    lo, hi = 0.0, max(1.0, 10.0 * math.sqrt(p.gx * H))
-    while shoot(np.array([hi]))[0] <= 0.0:
-        hi *= 4.0
-        if hi > 1e6:
+    lo = np.zeros(m)
+    hi = np.array([max(1.0, 10.0 * math.sqrt(p.gx * p.depth)) for p in params])
+    while True:
+        low = shoot(hi[:, None])[:, 0] <= 0.0
+        if not low.any():
+            break
+        hi[low] *= 4.0
+        if (hi > 1e6).any():
             raise RuntimeError("column model: no surface velocity brackets u(0) = 0")
+    rows_m = np.arange(m)
     for _ in range(4):
-        trial = np.linspace(lo, hi, 33)
+        trial = np.stack([np.linspace(lo[r], hi[r], 33) for r in range(m)])
         u0 = shoot(trial)
-        i = int(np.searchsorted(u0, 0.0))  # first trial with u(0) ≥ 0
-        i = min(max(i, 1), len(trial) - 1)
-        lo, hi = trial[i - 1], trial[i]
+        i = (u0 < 0.0).sum(axis=1)  # first trial with u(0) ≥ 0 (u(0) grows with u_s)
+        i = np.clip(i, 1, trial.shape[1] - 1)
+        lo, hi = trial[rows_m, i - 1], trial[rows_m, i]
     # final: linear interpolation between the bracket ends
-    u_lo, u_hi = shoot(np.array([lo, hi]))
-    us = lo - u_lo * (hi - lo) / (u_hi - u_lo) if u_hi != u_lo else 0.5 * (lo + hi)
-    _, rows, taus = shoot(np.array([us]), keep=True)
-    u = rows[:, 0]
-    tau = taus[:, 0]
-    u = u - u[0] * (1.0 - y / H)  # remove the residual bed velocity (≪ 1e-6 m/s)
-    rate = _shear_rate(tau, p.nu, lm2_nodes)
-    nu_t = lm2_nodes * np.abs(rate)
-    band = y >= p.datum
-    yb, ub = y[band], u[band]
-    # trapezoidal mean over [datum, H] (the datum is on the grid to within dy)
-    u_mean = float(np.sum(0.5 * (ub[1:] + ub[:-1]) * np.diff(yb)) / (yb[-1] - yb[0]))
-    return ColumnSolution(y, u, rho * tau, nu_t, u_mean, p.datum, float(u[-1]))
+    ends = shoot(np.stack([lo, hi], axis=1))
+    u_lo, u_hi = ends[:, 0], ends[:, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        us = np.where(u_hi != u_lo, lo - u_lo * (hi - lo) / (u_hi - u_lo), 0.5 * (lo + hi))
+    _, rows, taus = shoot(us[:, None], keep=True)
+    out = []
+    for r, p in enumerate(params):
+        yr = y[r]
+        u = rows[:, r, 0]
+        tau = taus[:, r, 0]
+        u = u - u[0] * (1.0 - yr / p.depth)  # remove the residual bed velocity (≪ 1e-6 m/s)
+        rate = _shear_rate(tau, p.nu, lm2_nodes[r])
+        nu_t = lm2_nodes[r] * np.abs(rate)
+        band = yr >= p.datum
+        yb, ub = yr[band], u[band]
+        # trapezoidal mean over [datum, H] (the datum is on the grid to within dy)
+        u_mean = float(np.sum(0.5 * (ub[1:] + ub[:-1]) * np.diff(yb)) / (yb[-1] - yb[0]))
+        out.append(ColumnSolution(yr, u, rho * tau, nu_t, u_mean, p.datum, float(u[-1])))
+    return out
 
 
 def solve_case(case: Case, n: int = 2000) -> ColumnSolution:
