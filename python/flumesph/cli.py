@@ -2,7 +2,7 @@
 
     flumesph presets
     flumesph run CASE [--out DIR] [--set KEY=VALUE ...] [--resume] [--force]
-    flumesph report DIR
+    flumesph report DIR [--measured FILE.csv]
     flumesph validate [--quick]
     flumesph bench [--case CASE] [--steps N]
     flumesph column CASE [--set KEY=VALUE ...] [--points N]
@@ -77,6 +77,7 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--no-report", action="store_true", help="do not write DIR/report at the end")
     rep = sub.add_parser("report", help="write DIR/report/index.html")
     rep.add_argument("dir")
+    rep.add_argument("--measured", metavar="FILE.csv", help="a measured profile to set the run (or each run of a sweep) against: columns y_m (above the datum), u_ms, and optionally tau_pa, u_rms_ms, v_rms_ms")
     v = sub.add_parser("validate", help="run the validation set and print the table")
     v.add_argument("--quick", action="store_true", help="Δx = 3 mm from the column profile, 1 s per condition (about 10 min here)")
     v.add_argument("--out", default="runs/validate", help="where the runs and the tables go (default runs/validate)")
@@ -251,9 +252,9 @@ def _cmd_report(args: argparse.Namespace) -> int:
     if is_sweep_directory(args.dir):
         from .sweep_report import write_sweep_report
 
-        print(write_sweep_report(args.dir))
+        print(write_sweep_report(args.dir, measured=args.measured))
         return 0
-    print(write_report(args.dir))
+    print(write_report(args.dir, measured=args.measured))
     return 0
 
 

@@ -347,13 +347,28 @@ def _with_still_sigma(run: Run) -> None:
             s["surface_sigma_above_lattice_noise"] = bool(s["surface_sigma_mm"] > LATTICE_NOISE_FACTOR * 1e3 * still)
 
 
-def write_report(directory: str | Path) -> Path:
+def write_report(directory: str | Path, measured: str | Path | None = None) -> Path:
+    """DIR/report/index.html; with `measured` (a CSV, measured.py) the run's profile is
+    drawn against it and its MSEP against it reported (also in report/measured.json)."""
     run = Run(Path(directory))
+    against = None
+    if measured is not None:
+        from . import measured as ms
+
+        data = ms.read_measured(measured)
+        profiles = run.csv("profiles.csv")
+        if profiles is None:
+            raise OutputError(f"{run.dir} has no profiles.csv to set against {measured}: the run ended before its statistics window (statistics.start)")
+        against = (ms, data, profiles, ms.compare(profiles, run.case.datum, data))
     _with_still_sigma(run)
     out = run.dir / "report"
     out.mkdir(exist_ok=True)
     plt = _plt()
     made = []
+    if against is not None:
+        ms, data, profiles, numbers = against
+        made.append(ms.figure(profiles, run.case.datum, data, plt, out / "measured_profile.png", label=run.case.name).name)
+        write_atomic(out / "measured.json", json.dumps({"measured": str(measured), "velocity_msep_pct": numbers["msep_pct"], "points": numbers["points"], "points_outside": numbers["outside"]}, indent=1))
     for name, fn in FIGURES:
         try:
             p = fn(run, plt, out / name)
@@ -368,6 +383,9 @@ def write_report(directory: str | Path) -> Path:
         err = f"{100 * (v / ref - 1):+.1f} %" if v is not None and ref else ""
         fmt = lambda z: "–" if z is None else (f"{z:.4g}" if isinstance(z, float) else str(z))  # noqa: E731
         rows.append(f"<tr><td>{html.escape(label)}</td><td>{unit}</td><td>{fmt(v)}</td><td>{fmt(ref)}</td><td>{err}</td></tr>")
+    if against is not None:
+        n = against[3]
+        rows.append(f"<tr><td>MSEP against the measured profile {html.escape(Path(measured).name)} ({n['points']} heights; {n['outside']} outside the run's profile)</td><td>%</td><td>{n['msep_pct']:.4g}</td><td></td><td></td></tr>")
     s = run.summary
     info = f"{html.escape(run.case.name)}: {s['n_fluid']} fluid + {s['n_wall']} wall particles, Δx = {run.case['numerics.dx'] * 1e3:g} mm, numerics.scheme = {run.case['numerics.scheme']}, t = 0-{s['t_end_s']:.3g} s, {s['steps']} steps, {s['wall_time_s']:.0f} s wall, status {s['status']}"
     imgs = "\n".join(f'<figure><img src="{m}" alt="{m}"><figcaption>{m}</figcaption></figure>' for m in made)

@@ -89,7 +89,7 @@ def _table1(df, plt, path):
     return _save(fig, path)
 
 
-def _profiles(directory: Path, names, plt, path):
+def _profiles(directory: Path, names, plt, path, measured=None):
     import pandas as pd
 
     found = [(n, pd.read_csv(directory / n / "profiles.csv")) for n in names if (directory / n / "profiles.csv").exists()]
@@ -101,6 +101,13 @@ def _profiles(directory: Path, names, plt, path):
         if "column_u_ms" in p:
             axes[0].plot(p["column_u_ms"], 1e3 * p["y_m"], "--", color=line.get_color(), lw=0.8)
         axes[1].plot(p["tau_pa"], 1e3 * p["y_m"], color=line.get_color())
+    if measured is not None:  # heights above the datum: drawn at the first run's datum
+        from .case import Case
+
+        datum = Case.from_toml(directory / found[0][0] / "case.toml").datum
+        axes[0].plot(measured["u_ms"], 1e3 * (measured["y_m"] + datum), "ko", mfc="none", label="measured")
+        if "tau_pa" in measured:
+            axes[1].plot(measured["tau_pa"], 1e3 * (measured["y_m"] + datum), "ko", mfc="none")
     axes[0].set_xlabel("u, m/s (dashed: column model)")
     axes[0].set_ylabel("y, mm")
     axes[1].set_xlabel("τ, Pa")
@@ -131,9 +138,15 @@ def _cell(v) -> str:
     return html.escape(str(v))
 
 
-def write_sweep_report(directory: str | Path) -> Path:
-    """DIR/report/index.html of a sweep directory (and each completed run's own report)."""
+def write_sweep_report(directory: str | Path, measured: str | Path | None = None) -> Path:
+    """DIR/report/index.html of a sweep directory (and each completed run's own report);
+    with `measured`, each run's MSEP against that profile as a column, and its points on the
+    profiles."""
+    import json
+
     import pandas as pd
+
+    from .measured import read_measured
 
     from .sweep import Sweep
 
@@ -142,25 +155,29 @@ def write_sweep_report(directory: str | Path) -> Path:
         raise OutputError(f"{directory} is not a sweep directory (no sweep.csv)")
     df = pd.read_csv(directory / "sweep.csv", index_col="run")
     plan = Sweep.read_plan(directory)
+    data = read_measured(measured) if measured is not None else None
     out = directory / "report"
     out.mkdir(exist_ok=True)
     plt = _plt()
     links = {}
     for name in df.index:
         if df.loc[name, "status"] == "completed" and (directory / name / "summary.json").exists():
+            with_profile = data is not None and (directory / name / "profiles.csv").exists()
             try:
-                links[name] = write_report(directory / name).relative_to(directory)
+                links[name] = write_report(directory / name, measured=measured if with_profile else None).relative_to(directory)
             except OutputError:
-                pass
+                continue
+            if with_profile:
+                df.loc[name, "measured_msep_pct"] = json.loads((directory / name / "report" / "measured.json").read_text())["velocity_msep_pct"]
     figures = []
     for i, p in enumerate(plan.parameters):
         if p in df:
             figures.append(_against(df, p, plt, out / f"against_{i}.png"))
     figures.append(_table1(df, plt, out / "measured.png"))
     done = [n for n in df.index if df.loc[n, "status"] == "completed"]
-    figures.append(_profiles(directory, done, plt, out / "profiles.png"))
+    figures.append(_profiles(directory, done, plt, out / "profiles.png", data))
     figures.append(_velocity_history(directory, list(df.index), plt, out / "velocity_history.png"))
-    columns = ["status", *[p for p in plan.parameters if p in df], *[c for c in ("depth_averaged_velocity_ms", "depth_averaged_velocity_ci95_ms", "column_velocity_ms", "velocity_error_pct", "column_velocity_error_pct", "water_depth_mm", "velocity_msep_pct", "wall_time_s", "error") if c in df]]
+    columns = ["status", *[p for p in plan.parameters if p in df], *[c for c in ("depth_averaged_velocity_ms", "depth_averaged_velocity_ci95_ms", "column_velocity_ms", "velocity_error_pct", "column_velocity_error_pct", "water_depth_mm", "velocity_msep_pct", "measured_msep_pct", "wall_time_s", "error") if c in df]]
     head = "".join(f"<th>{html.escape(c)}</th>" for c in ["run", *columns])
     body = []
     for name, row in df.iterrows():
