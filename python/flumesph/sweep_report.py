@@ -34,31 +34,38 @@ def _numeric(values) -> bool:
         return False
 
 
-def _against(df, parameter, plt, path):
+def _against(df, parameter, plt, path, others=()):
+    """Each summary number against `parameter`: one line per combination of the other swept
+    parameters `others`, error bars from the 95 % intervals."""
     metrics = [(c, label) for c, label in METRICS if c in df and np.isfinite(df[c].astype(float)).any()]
     if not metrics:
         return None
-    x_raw = df[parameter]
-    numeric = _numeric(x_raw)
-    x = x_raw.astype(float).to_numpy() if numeric else np.arange(len(df))
+    numeric = _numeric(df[parameter])
+    categories = list(dict.fromkeys(df[parameter].astype(str)))
+    others = [o for o in others if o in df and o != parameter]
+    groups = list(df.groupby(others, sort=False)) if others else [("", df)]
     cols = min(3, len(metrics))
     rows = math.ceil(len(metrics) / cols)
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.3 * rows), squeeze=False)
     for ax, (c, label) in zip(axes.flat, metrics):
-        y = df[c].astype(float).to_numpy()
-        err = df[CI[c]].astype(float).to_numpy() if c in CI and CI[c] in df else None
-        order = np.argsort(x) if numeric else np.arange(len(x))
-        ax.errorbar(x[order], y[order], yerr=None if err is None else err[order], fmt="o-" if numeric else "o", capsize=3, label="SPH (95 % CI)")
-        if c == "depth_averaged_velocity_ms" and "column_velocity_ms" in df:
-            ax.plot(x[order], df["column_velocity_ms"].astype(float).to_numpy()[order], "s--", mfc="none", label="column model")
-            ax.legend(fontsize=7)
+        for key, g in groups:
+            x = g[parameter].astype(float).to_numpy() if numeric else np.array([categories.index(v) for v in g[parameter].astype(str)])
+            order = np.argsort(x, kind="stable")
+            y = g[c].astype(float).to_numpy()[order]
+            err = g[CI[c]].astype(float).to_numpy()[order] if c in CI and CI[c] in g else None
+            name = ", ".join(f"{o}={v}" for o, v in zip(others, key if isinstance(key, tuple) else (key,))) if others else "SPH"
+            line = ax.errorbar(x[order], y, yerr=err, fmt="o-" if numeric else "o", capsize=3, label=name)
+            if c == "depth_averaged_velocity_ms" and "column_velocity_ms" in g:
+                ax.plot(x[order], g["column_velocity_ms"].astype(float).to_numpy()[order], "s--", mfc="none", color=line[0].get_color(), label=f"{name}: column model" if others else "column model")
+        if c == "depth_averaged_velocity_ms":
+            ax.legend(fontsize=6)
         ax.set_ylabel(label)
         ax.set_xlabel(parameter)
         if not numeric:
-            ax.set_xticks(x, [str(v) for v in x_raw], rotation=45, ha="right", fontsize=7)
+            ax.set_xticks(range(len(categories)), categories, rotation=45, ha="right", fontsize=7)
     for ax in list(axes.flat)[len(metrics):]:
         ax.axis("off")
-    fig.suptitle(f"the runs' numbers against {parameter}")
+    fig.suptitle(f"the runs' numbers against {parameter} (error bars: 95 % intervals)")
     return _save(fig, path)
 
 
@@ -86,6 +93,40 @@ def _table1(df, plt, path):
         ax.set_ylabel(f"simulated {label}")
         ax.legend(fontsize=7)
     fig.suptitle("simulated against measured (Table 1, Table 2)")
+    return _save(fig, path)
+
+
+def best_fit(df, plan, parameter: str, by: str = "velocity_msep_pct"):
+    """For each base case of the sweep, the value of `parameter` whose run has the least
+    `by`, with the base's h_w (m), S₀, Re = U h_w/ν and u* (m/s) (a DataFrame, index: base)."""
+    import pandas as pd
+
+    from .case import Case
+
+    bases = {r.name: r for r in plan.runs}
+    rows = []
+    for base, group in df[df["status"] == "completed"].groupby("base"):
+        group = group[np.isfinite(group[by].astype(float))]
+        if group.empty:
+            continue
+        best = group[by].astype(float).idxmin()
+        case = Case.load(bases[best].base)
+        h_w = case["domain.depth"] - case.datum
+        U = case["reference.mean_velocity"] or float(group.loc[best, "depth_averaged_velocity_ms"])
+        rows.append({"base": base, parameter: group.loc[best, parameter], by: group.loc[best, by], "water_depth_m": h_w, "bed_slope": case["domain.slope"],
+                     "reynolds": U * h_w / case["fluid.viscosity"], "shear_velocity_ms": case.shear_velocity(h_w)})
+    return pd.DataFrame(rows).set_index("base") if rows else None
+
+
+def _best_fit_figure(fits, parameter, plt, path):
+    fig, axes = plt.subplots(1, 4, figsize=(14, 3.6), sharey=True)
+    for ax, (col, label) in zip(axes, [("water_depth_m", "h_w, m"), ("bed_slope", "S₀"), ("reynolds", "Re = U h_w/ν"), ("shear_velocity_ms", "u*, m/s")]):
+        ax.plot(fits[col], fits[parameter].astype(float), "o")
+        for name, row in fits.iterrows():
+            ax.annotate(str(name).replace("condition-", ""), (row[col], float(row[parameter])), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        ax.set_xlabel(label)
+    axes[0].set_ylabel(f"best-fit {parameter}")
+    fig.suptitle(f"the {parameter} of least MSEP against the log law, for each base case")
     return _save(fig, path)
 
 
@@ -172,8 +213,17 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
     figures = []
     for i, p in enumerate(plan.parameters):
         if p in df:
-            figures.append(_against(df, p, plt, out / f"against_{i}.png"))
+            figures.append(_against(df, p, plt, out / f"against_{i}.png", others=plan.parameters))
     figures.append(_table1(df, plt, out / "measured.png"))
+    others = [p for p in plan.parameters if p != "base" and p in df and _numeric(df[p])]
+    fits_html = ""
+    if "base" in plan.parameters and len(others) == 1 and "velocity_msep_pct" in df:
+        fits = best_fit(df, plan, others[0])
+        if fits is not None:
+            fits.to_csv(out / "best_fit.csv")
+            figures.append(_best_fit_figure(fits, others[0], plt, out / "best_fit.png"))
+            fits_html = "<h2>Best fit of each base case</h2><p>The " + html.escape(others[0]) + " whose run has the least MSEP against the log law (<a href=\"best_fit.csv\">best_fit.csv</a>): " + ", ".join(f"{html.escape(str(b))}: {_cell(r[others[0]])}" for b, r in fits.iterrows()) + ".</p>"
+
     done = [n for n in df.index if df.loc[n, "status"] == "completed"]
     figures.append(_profiles(directory, done, plt, out / "profiles.png", data))
     figures.append(_velocity_history(directory, list(df.index), plt, out / "velocity_history.png"))
@@ -195,6 +245,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
 <table><tr>{head}</tr>
 {''.join(body)}
 </table>
+{fits_html}
 <h2>Figures</h2>
 {imgs}
 </body></html>
