@@ -147,6 +147,26 @@ def test_a_killed_sweep_resumes_its_runs_from_their_checkpoints(tmp_path):
     assert (df["t_end_s"] >= 1.0).all()
 
 
+def test_a_killed_worker_costs_its_run_only_the_steps_since_its_checkpoint(tmp_path):
+    import psutil
+
+    path = sweep_file(tmp_path, '[grid]\n"bed.drag_coefficient" = [0.7, 0.9]\n', t_end=1.0, checkpoint=0.3)
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "flumesph", "sweep", str(path), "--workers", "2", "--out", str(out), "--no-progress", "--no-report"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    names = ["bed.drag_coefficient=0.7", "bed.drag_coefficient=0.9"]
+    deadline = time.time() + 120
+    while time.time() < deadline and not all(any((out / n / "checkpoint").glob("checkpoint_*.npz")) for n in names):
+        time.sleep(0.2)
+    workers = [c for c in psutil.Process(proc.pid).children() if "spawn_main" in " ".join(c.cmdline())]
+    assert len(workers) == 2
+    workers[0].kill()  # the scheduler gives its run to a worker again, which resumes it
+    stdout, stderr = proc.communicate(timeout=300)
+    assert proc.returncode == 0, stderr
+    df = pd.read_csv(out / "sweep.csv", index_col="run")
+    assert list(df["status"]) == ["completed"] * 2 and df["resumed"].sum() == 1 and (df["t_end_s"] >= 1.0).all()
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
