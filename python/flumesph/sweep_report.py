@@ -179,6 +179,45 @@ def _cell(v) -> str:
     return html.escape(str(v))
 
 
+def _explorer(df, parameters) -> str:
+    """A plot of any number of the table against any swept parameter (or any other
+    number), drawn in the page from the embedded table (SVG, no network)."""
+    import json
+
+    numeric = [c for c in df.columns if c not in ("status", "error", "directory") and _numeric(df[c]) and np.isfinite(df[c].astype(float)).any()]
+    if not numeric:
+        return ""
+    xs = [p for p in parameters if p in numeric] + [c for c in numeric if c not in parameters]
+    data = {c: [None if not np.isfinite(v) else float(v) for v in df[c].astype(float)] for c in numeric}
+    data["run"] = [str(i) for i in df.index]
+    y0 = "depth_averaged_velocity_ms" if "depth_averaged_velocity_ms" in numeric else numeric[0]
+    opts = lambda cols, sel: "".join(f'<option{" selected" if c == sel else ""}>{html.escape(c)}</option>' for c in cols)  # noqa: E731
+    return f"""<h2>Any number against any parameter</h2>
+<p>y <select id="ey">{opts(numeric, y0)}</select> against x <select id="ex">{opts(xs, xs[0])}</select></p>
+<svg id="eplot" width="640" height="380" style="border:1px solid #ccc"></svg>
+<script>
+const D = {json.dumps(data)};
+function draw() {{
+  const xk = document.getElementById("ex").value, yk = document.getElementById("ey").value;
+  const svg = document.getElementById("eplot"), W = 640, H = 380, m = 60;
+  const pts = D.run.map((r, i) => [D[xk][i], D[yk][i], r]).filter(p => p[0] !== null && p[1] !== null);
+  svg.innerHTML = "";
+  if (!pts.length) return;
+  const lo = a => Math.min(...a), hi = a => Math.max(...a);
+  let [x0, x1] = [lo(pts.map(p => p[0])), hi(pts.map(p => p[0]))], [y0, y1] = [lo(pts.map(p => p[1])), hi(pts.map(p => p[1]))];
+  if (x0 === x1) {{ x0 -= 1; x1 += 1; }} if (y0 === y1) {{ y0 -= 1; y1 += 1; }}
+  const X = v => m + (v - x0) / (x1 - x0) * (W - 2 * m), Y = v => H - m - (v - y0) / (y1 - y0) * (H - 2 * m);
+  const ns = "http://www.w3.org/2000/svg", el = (t, a, txt) => {{ const e = document.createElementNS(ns, t); for (const k in a) e.setAttribute(k, a[k]); if (txt !== undefined) e.textContent = txt; svg.appendChild(e); return e; }};
+  el("line", {{x1: m, y1: H - m, x2: W - m, y2: H - m, stroke: "black"}}); el("line", {{x1: m, y1: m, x2: m, y2: H - m, stroke: "black"}});
+  for (const [v, f] of [[x0, 0], [x1, 1]]) el("text", {{x: X(v), y: H - m + 16, "text-anchor": "middle", "font-size": 11}}, v.toPrecision(4));
+  for (const v of [y0, y1]) el("text", {{x: m - 4, y: Y(v) + 4, "text-anchor": "end", "font-size": 11}}, v.toPrecision(4));
+  el("text", {{x: W / 2, y: H - 15, "text-anchor": "middle", "font-size": 12}}, xk); el("text", {{x: 14, y: H / 2, "font-size": 12, transform: `rotate(-90 14 ${{H / 2}})`, "text-anchor": "middle"}}, yk);
+  for (const [x, y, r] of pts) {{ const c = el("circle", {{cx: X(x), cy: Y(y), r: 4, fill: "steelblue"}}); el("title", {{}}, r); c.appendChild(svg.lastChild); }}
+}}
+document.getElementById("ex").onchange = draw; document.getElementById("ey").onchange = draw; draw();
+</script>"""
+
+
 def write_sweep_report(directory: str | Path, measured: str | Path | None = None) -> Path:
     """DIR/report/index.html of a sweep directory (and each completed run's own report);
     with `measured`, each run's MSEP against that profile as a column, and its points on the
@@ -234,6 +273,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
         link = f'<a href="../{links[name]}">{html.escape(name)}</a>' if name in links else html.escape(name)
         body.append("<tr><td>" + link + "</td>" + "".join(f"<td>{_cell(row[c])}</td>" for c in columns) + "</tr>")
     counts = df["status"].value_counts().to_dict()
+    explorer = _explorer(df, [p for p in plan.parameters if p in df])
     imgs = "\n".join(f'<figure><img src="{p.name}" alt="{p.name}"><figcaption>{p.name}</figcaption></figure>' for p in figures if p is not None)
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>flumesph sweep: {html.escape(plan.name)}</title>
@@ -246,6 +286,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
 {''.join(body)}
 </table>
 {fits_html}
+{explorer}
 <h2>Figures</h2>
 {imgs}
 </body></html>

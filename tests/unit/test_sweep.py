@@ -115,6 +115,7 @@ def test_a_local_cluster_of_two_runs_four_cases_and_records_a_failing_one(tmp_pa
     page = (out / "report" / "index.html").read_text()
     assert '<a href="../bed.drag_coefficient=0.7/report/index.html">' in page and "unstable" in page
     assert (out / "report" / "profiles.png").exists() and (out / "report" / "against_0.png").exists()
+    assert "Any number against any parameter" in page and '"run": ["bed.drag_coefficient=0.7"' in page
     # the same sweep again: the three finished runs are skipped, the failing one fails again
     again = cli("sweep", str(tmp_path / "s.toml"), "--workers", "1", "--out", str(out), "--no-progress", "--no-report")
     assert again.returncode == 3
