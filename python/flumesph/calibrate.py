@@ -19,9 +19,7 @@ U_i/U_j differs from √(S_i/S_j) by the factor r, no such model gets both withi
 """
 from __future__ import annotations
 
-import csv
 import dataclasses
-import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -71,34 +69,21 @@ def table1() -> list[Reference]:
 def read_reference(path: str | Path) -> list[Reference]:
     """The rows of a reference CSV (see the module docs); CaseError naming the line, the
     column and the value otherwise."""
+    from .output import read_user_csv
+
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise CaseError(f"cannot read reference file {path}: {getattr(e, 'strerror', None) or e}") from None
-    lines = [line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise CaseError(f"{path}: no rows; a reference CSV has the header {','.join(('name',) + COLUMNS)}")
-    reader = csv.DictReader(io.StringIO("\n".join(lines)))
-    header = [h.strip() for h in reader.fieldnames or []]
-    missing = [c for c in COLUMNS if c not in header]
-    if missing:
-        raise CaseError(f"{path}: the header lacks {', '.join(missing)} (it has {', '.join(header) or 'nothing'}); columns: name (optional), {', '.join(COLUMNS)}, datum_below_top_m (optional)")
-    unknown = [h for h in header if h not in ("name", "datum_below_top_m", *COLUMNS)]
-    if unknown:
-        raise CaseError(f"{path}: unknown column {unknown[0]}; columns: name (optional), {', '.join(COLUMNS)}, datum_below_top_m (optional)")
+    rows = read_user_csv(path, COLUMNS, ("name", "datum_below_top_m"), "reference file", CaseError)
     out = []
-    for i, row in enumerate(reader, start=2):
-        row = {(k or "").strip(): (v or "").strip() for k, v in row.items()}
+    for line, row in rows:
         values = {}
         for c in COLUMNS + (("datum_below_top_m",) if row.get("datum_below_top_m") else ()):
             try:
                 values[c] = float(row[c])
             except (TypeError, ValueError):
-                raise CaseError(f"{path}: data line {i - 1}: {c} ({row.get(c)!r}) is not a number") from None
+                raise CaseError(f"{path}: data line {line}: {c} ({row.get(c)!r}) is not a number") from None
             if not math.isfinite(values[c]) or values[c] <= 0:
-                raise CaseError(f"{path}: data line {i - 1}: {c} ({row[c]}) must be a positive number")
-        ref = Reference(row.get("name") or f"row-{i - 1}", **values)
+                raise CaseError(f"{path}: data line {line}: {c} ({row[c]}) must be a positive number")
+        ref = Reference(row.get("name") or f"row-{line}", **values)
         if ref.roughness_height_m > ref.sphere_diameter_m:
             raise CaseError(f"{path}: {ref.name}: roughness_height_m ({ref.roughness_height_m:g}) must not exceed sphere_diameter_m ({ref.sphere_diameter_m:g})")
         try:
@@ -106,6 +91,8 @@ def read_reference(path: str | Path) -> list[Reference]:
         except CaseError as e:
             raise CaseError(f"{path}: {ref.name}: {e}") from None
         out.append(ref)
+    if not out:
+        raise CaseError(f"{path}: a header and no data lines; give one line per measured condition")
     return out
 
 

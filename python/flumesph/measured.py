@@ -16,8 +16,6 @@ measured heights; heights outside the run's profile are left out of the MSEP and
 """
 from __future__ import annotations
 
-import csv
-import io
 import math
 from pathlib import Path
 
@@ -33,26 +31,15 @@ OPTIONAL = ("tau_pa", "u_rms_ms", "v_rms_ms")
 def read_measured(path: str | Path) -> dict[str, np.ndarray]:
     """The columns of a measured-profile CSV as arrays sorted by height (see the module
     docs); OutputError naming the line, the column and the value otherwise."""
+    from .output import read_user_csv
+
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise OutputError(f"cannot read measured profile {path}: {getattr(e, 'strerror', None) or e}") from None
-    lines = [line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise OutputError(f"{path}: no rows; a measured profile has the header y_m,u_ms (and optionally {','.join(OPTIONAL)})")
-    reader = csv.DictReader(io.StringIO("\n".join(lines)))
-    header = [h.strip() for h in reader.fieldnames or []]
-    missing = [c for c in REQUIRED if c not in header]
-    if missing:
-        raise OutputError(f"{path}: the header lacks {', '.join(missing)} (it has {', '.join(header)}); columns: y_m (height above the datum, m), u_ms, and optionally {', '.join(OPTIONAL)}")
-    unknown = [h for h in header if h not in REQUIRED + OPTIONAL]
-    if unknown:
-        raise OutputError(f"{path}: unknown column {unknown[0]}; columns: y_m, u_ms, and optionally {', '.join(OPTIONAL)}, units in the names")
+    rows = read_user_csv(path, REQUIRED, OPTIONAL, "measured profile", OutputError)
+    header = list(rows[0][1]) if rows else list(REQUIRED)
     cols: dict[str, list[float]] = {c: [] for c in header}
-    for i, row in enumerate(reader, start=1):
+    for i, row in rows:
         for c in header:
-            raw = (row.get(c) or "").strip()
+            raw = row.get(c) or ""
             if raw == "" and c in OPTIONAL:
                 cols[c].append(math.nan)
                 continue

@@ -261,3 +261,32 @@ def prepare_run_directory(out: Path) -> None:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise OutputError(f"cannot create run directory {out}: {e.strerror or e}") from None
+
+
+def read_user_csv(path: str | Path, required: tuple[str, ...], optional: tuple[str, ...], what: str, error: type[Exception]) -> list[tuple[int, dict[str, str]]]:
+    """The rows of a CSV a user wrote (a measured profile, reference conditions): lines
+    starting with # are comments, the header must hold `required` and may hold `optional`.
+    Returns (data line number, {column: stripped text}); `error` (naming the file, the
+    columns it lacks or does not know) otherwise."""
+    import csv
+    import io
+
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise error(f"cannot read {what} {path}: {getattr(e, 'strerror', None) or e}") from None
+    columns = f"columns: {', '.join(required)}, and optionally {', '.join(optional)} (units in the names)"
+    lines = [line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
+        raise error(f"{path}: no rows; a {what} has the header {','.join(required)}; {columns}")
+    reader = csv.DictReader(io.StringIO("\n".join(lines)))
+    header = [h.strip() for h in reader.fieldnames or []]
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise error(f"{path}: the header lacks {', '.join(missing)} (it has {', '.join(header) or 'nothing'}); {columns}")
+    unknown = [h for h in header if h not in required + optional]
+    if unknown:
+        raise error(f"{path}: unknown column {unknown[0]}; {columns}")
+    return [(i, {(k or "").strip(): (v or "").strip() for k, v in row.items()}) for i, row in enumerate(reader, start=1)]
+

@@ -347,6 +347,18 @@ def _with_still_sigma(run: Run) -> None:
             s["surface_sigma_above_lattice_noise"] = bool(s["surface_sigma_mm"] > LATTICE_NOISE_FACTOR * 1e3 * still)
 
 
+def html_page(title: str, body: str, width: int = 1100, image_width: int = 520) -> str:
+    """A self-contained report page (no network): the title as heading, then `body`."""
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{html.escape(title)}</title>
+<style>body{{font-family:sans-serif;max-width:{width}px;margin:2em auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px}}figure{{display:inline-block;margin:8px}}img{{max-width:{image_width}px}}</style>
+</head><body>
+<h1>{html.escape(title)}</h1>
+{body}
+</body></html>
+"""
+
+
 def write_report(directory: str | Path, measured: str | Path | None = None) -> Path:
     """DIR/report/index.html; with `measured` (a CSV, measured.py) the run's profile is
     drawn against it and its MSEP against it reported (also in report/measured.json)."""
@@ -389,11 +401,7 @@ def write_report(directory: str | Path, measured: str | Path | None = None) -> P
     s = run.summary
     info = f"{html.escape(run.case.name)}: {s['n_fluid']} fluid + {s['n_wall']} wall particles, Δx = {run.case['numerics.dx'] * 1e3:g} mm, numerics.scheme = {run.case['numerics.scheme']}, t = 0-{s['t_end_s']:.3g} s, {s['steps']} steps, {s['wall_time_s']:.0f} s wall, status {s['status']}"
     imgs = "\n".join(f'<figure><img src="{m}" alt="{m}"><figcaption>{m}</figcaption></figure>' for m in made)
-    page = f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>flumesph report: {html.escape(run.case.name)}</title>
-<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px}}figure{{display:inline-block;margin:8px}}img{{max-width:520px}}</style>
-</head><body>
-<h1>flumesph report: {html.escape(run.case.name)}</h1>
+    page = html_page(f"flumesph report: {run.case.name}", f"""
 <ul class="headline">{''.join(f"<li>{html.escape(line)}</li>" for line in headline(run))}</ul>
 <p>{info}</p>
 <h2>Numbers</h2>
@@ -402,8 +410,7 @@ def write_report(directory: str | Path, measured: str | Path | None = None) -> P
 </table>
 <h2>Figures</h2>
 {imgs}
-</body></html>
-"""
+""")
     path = out / "index.html"
     write_atomic(path, page)
     return path

@@ -12,7 +12,7 @@ import numpy as np
 
 from .errors import OutputError
 from .output import write_atomic
-from .report import _plt, _save, write_report
+from .report import _plt, _save, html_page, write_report
 
 # (column, label) of the numbers drawn against each swept parameter
 METRICS = [
@@ -275,11 +275,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
     counts = df["status"].value_counts().to_dict()
     explorer = _explorer(df, [p for p in plan.parameters if p in df])
     imgs = "\n".join(f'<figure><img src="{p.name}" alt="{p.name}"><figcaption>{p.name}</figcaption></figure>' for p in figures if p is not None)
-    page = f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>flumesph sweep: {html.escape(plan.name)}</title>
-<style>body{{font-family:sans-serif;max-width:1200px;margin:2em auto}}table{{border-collapse:collapse;font-size:90%}}td,th{{border:1px solid #ccc;padding:3px 6px}}figure{{display:inline-block;margin:8px}}img{{max-width:560px}}</style>
-</head><body>
-<h1>flumesph sweep: {html.escape(plan.name)}</h1>
+    page = html_page(f"flumesph sweep: {plan.name}", f"""
 <p>{html.escape(plan.description)}</p>
 <p>{len(df)} runs: {', '.join(f'{v} {html.escape(str(k))}' for k, v in counts.items())}. Swept: {html.escape(', '.join(plan.parameters) or '–')}. All numbers: <a href="../sweep.csv">sweep.csv</a>, <a href="../sweep.nc">sweep.nc</a>.</p>
 <table><tr>{head}</tr>
@@ -289,8 +285,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
 {explorer}
 <h2>Figures</h2>
 {imgs}
-</body></html>
-"""
+""", width=1200, image_width=560)
     path = out / "index.html"
     write_atomic(path, page)
     return path

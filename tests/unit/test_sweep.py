@@ -95,6 +95,17 @@ def test_workers_times_threads_may_not_oversubscribe_the_cores():
 
 
 # running --------------------------------------------------------------------------------
+def wait_for_checkpoints(out, names, timeout=120.0):
+    """Until each run directory out/NAME holds a checkpoint (AssertionError after `timeout`)."""
+    def checkpointed():
+        return all(any((out / n / "checkpoint").glob("checkpoint_*.npz")) for n in names)
+
+    deadline = time.time() + timeout
+    while time.time() < deadline and not checkpointed():
+        time.sleep(0.2)
+    assert checkpointed(), f"no checkpoint in each of {names} after {timeout} s"
+
+
 def test_a_local_cluster_of_two_runs_four_cases_and_records_a_failing_one(tmp_path):
     body = '[[runs]]\n"bed.drag_coefficient" = 0.7\n[[runs]]\n"bed.drag_coefficient" = 0.9\n[[runs]]\n"fluid.sound_speed" = 20.0\n[[runs]]\nname = "blows-up"\n"numerics.dt_min" = 0.5\n'
     out = tmp_path / "out"
@@ -130,14 +141,7 @@ def test_a_killed_sweep_resumes_its_runs_from_their_checkpoints(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "flumesph", "sweep", str(path), "--workers", "2", "--out", str(out), "--no-progress", "--no-report"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     names = ["bed.drag_coefficient=0.7", "bed.drag_coefficient=0.9"]
-
-    def checkpointed():
-        return all(any((out / n / "checkpoint").glob("checkpoint_*.npz")) for n in names)
-
-    deadline = time.time() + 120
-    while time.time() < deadline and not checkpointed():
-        time.sleep(0.2)
-    assert checkpointed()
+    wait_for_checkpoints(out, names)
     os.killpg(proc.pid, signal.SIGKILL)  # the client, its cluster and the workers at once
     proc.wait()
     assert not (out / names[0] / "summary.json").exists() or json.loads((out / names[0] / "summary.json").read_text())["status"] != "completed"
@@ -156,9 +160,7 @@ def test_a_killed_worker_costs_its_run_only_the_steps_since_its_checkpoint(tmp_p
     proc = subprocess.Popen([sys.executable, "-m", "flumesph", "sweep", str(path), "--workers", "2", "--out", str(out), "--no-progress", "--no-report"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     names = ["bed.drag_coefficient=0.7", "bed.drag_coefficient=0.9"]
-    deadline = time.time() + 120
-    while time.time() < deadline and not all(any((out / n / "checkpoint").glob("checkpoint_*.npz")) for n in names):
-        time.sleep(0.2)
+    wait_for_checkpoints(out, names)
     workers = [c for c in psutil.Process(proc.pid).children() if "spawn_main" in " ".join(c.cmdline())]
     assert len(workers) == 2
     workers[0].kill()  # the scheduler gives its run to a worker again, which resumes it
