@@ -1,3 +1,4 @@
+from typing import Any
 """Type stub of the compiled core (crates/flumesph-py)."""
 from typing import Optional
 
@@ -39,6 +40,8 @@ class Solver:
 
 def mixing_length(y: npt.NDArray[np.float64], depth: float, kappa: float, lam: float) -> npt.NDArray[np.float64]: ...
 def half_chord(y: npt.NDArray[np.float64], r: float, h_d: float) -> npt.NDArray[np.float64]: ...
+# The solver configuration a resolved case (Case.to_dict()) determines: h, gravity, sps_delta, ...
+def solver_config(case: dict[str, Any]) -> dict[str, Any]: ...
 
 # The pair loop each numerics.precision runs in this build, e.g. {"f64": "f64, blocks of 4 neighbours", ...}.
 PAIR_LOOPS: dict[str, str]

@@ -208,6 +208,7 @@ class Case:
         self._given = given
         self.notes: list[str] = []
         self.warnings: list[str] = []
+        self._solver_config: dict[str, Any] | None = None
         self._check_rules()
 
     # construction -------------------------------------------------------------------
@@ -301,7 +302,8 @@ class Case:
     # derived quantities ---------------------------------------------------------------
     @property
     def h(self) -> float:
-        return self["numerics.h_over_dx"] * self["numerics.dx"]
+        """The smoothing length, m, as the core derives it."""
+        return self.solver_config()["h"]
 
     @property
     def row_spacing(self) -> float:
@@ -315,10 +317,19 @@ class Case:
         return H / max(1, round(H / dx))
 
     def gravity_vector(self) -> tuple[float, float]:
-        """g (sin θ, −cos θ), tan θ = S₀ (exact tilt, not the small-slope g(S₀, −1))."""
-        theta = math.atan(self["domain.slope"])
-        g = self["domain.gravity"]
-        return g * math.sin(theta), -g * math.cos(theta)
+        """g (sin θ, −cos θ), tan θ = S₀ (exact tilt, not the small-slope g(S₀, −1)), m/s², as
+        the core derives it."""
+        gx, gy = self.solver_config()["gravity"]
+        return gx, gy
+
+    def solver_config(self) -> dict[str, Any]:
+        """The core's solver configuration of this case (crates/flumesph-core/src/case.rs
+        derives it; computed once per case): h, gravity, sps_delta, …."""
+        if self._solver_config is None:
+            from . import _core
+
+            self._solver_config = _core.solver_config(self.to_dict())
+        return self._solver_config
 
     @property
     def datum(self) -> float:

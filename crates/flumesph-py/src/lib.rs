@@ -244,11 +244,21 @@ fn half_chord<'py>(py: Python<'py>, y: PyReadonlyArray1<'py, f64>, r: f64, h_d: 
     l.into_pyarray(py)
 }
 
+/// The solver configuration a resolved case (`Case.to_dict()`) determines, as a dict: the
+/// derived quantities (h, the gravity vector, the SPS filter width, …) are computed here
+/// only (flumesph_core::case).
+#[pyfunction]
+fn solver_config<'py>(py: Python<'py>, case: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let case: Case = convert("case", case)?;
+    pythonize::pythonize(py, &case.solver_config()).map_err(|e| PyValueError::new_err(format!("solver configuration: {e}")))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Solver>()?;
     m.add_function(wrap_pyfunction!(mixing_length, m)?)?;
     m.add_function(wrap_pyfunction!(half_chord, m)?)?;
+    m.add_function(wrap_pyfunction!(solver_config, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     let loops = PyDict::new(m.py());
     loops.set_item("f64", flumesph_core::forces::PAIR_LOOP_F64)?;
