@@ -1,6 +1,5 @@
-from typing import Any
 """Type stub of the compiled core (crates/flumesph-py)."""
-from typing import Optional
+from typing import Any, Optional
 
 import numpy as np
 import numpy.typing as npt
