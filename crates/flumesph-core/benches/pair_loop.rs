@@ -42,7 +42,7 @@ fn stages(cr: &mut Criterion) {
     let mut d32 = forces::mixed::MixedData::default();
     cr.bench_function("force evaluation mixed (pack + pair loop)", |b| {
         b.iter(|| {
-            forces::mixed::pack(&p, s.eos(), &mut d32);
+            forces::mixed::pack(&p, s.eos(), &mut d32, params.shift_rho());
             forces::evaluate(&params, &list, &d32, &mut rates);
         })
     });

@@ -48,7 +48,7 @@ fn mixed_precision_matches_the_f64_reference() {
             let mut d64 = Vec::new();
             forces::pack(&p, s.eos(), &mut d64);
             let mut d32 = forces::mixed::MixedData::default();
-            forces::mixed::pack(&p, s.eos(), &mut d32);
+            forces::mixed::pack(&p, s.eos(), &mut d32, params.shift_rho());
             // As configured (laminar + SPS + diffusion), and with artificial viscosity and
             // the tensile correction in place of the laminar term.
             let mut pa = params;
@@ -127,7 +127,7 @@ fn mixed_precision_matches_the_f64_reference() {
             }
             let (mut q64, mut q32) = (Vec::new(), forces::mixed::MixedData::default());
             forces::pack(&q, s.eos(), &mut q64);
-            forces::mixed::pack(&q, s.eos(), &mut q32);
+            forces::mixed::pack(&q, s.eos(), &mut q32, pc.shift_rho());
             let (mut c64, mut c32, mut off) = (Vec::new(), Vec::new(), Vec::new());
             forces::evaluate(&pc, &list, &q64[..], &mut c64);
             forces::evaluate(&pc, &list, &q32, &mut c32);

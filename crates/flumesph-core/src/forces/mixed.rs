@@ -73,13 +73,16 @@ fn split(x: Real) -> (f32, f32) {
     (hi, (x - hi as Real) as f32)
 }
 
-/// Fills the mixed data from the state (P already from the EOS).
-pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData) {
+/// Fills the mixed data from the state (P already from the EOS); the shift velocities only
+/// where the continuity equation reads them (`shift_rho`).
+pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData, shift_rho: bool) {
     let n = particles.len();
     data.recs.resize(n, Packed32::default());
     data.exact.resize(n, [0.0; 4]);
     data.shift.clear();
-    data.shift.extend(particles.shift_u.iter().zip(&particles.shift_v).map(|(&u, &v)| [u, v]));
+    if shift_rho {
+        data.shift.extend(particles.shift_u.iter().zip(&particles.shift_v).map(|(&u, &v)| [u, v]));
+    }
     data.recs.par_iter_mut().zip(data.exact.par_iter_mut()).enumerate().for_each(|(i, (d, e))| {
         let rho = particles.rho[i];
         let inv_rho2 = 1.0 / (rho * rho);

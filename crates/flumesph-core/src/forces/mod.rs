@@ -136,6 +136,12 @@ pub struct DragParams {
 }
 
 impl PairParams {
+    /// Whether the continuity equation carries the shift velocities
+    /// (numerics.shifting_continuity with shifting on).
+    pub fn shift_rho(&self) -> bool {
+        self.shift_ah > 0.0 && self.shift_continuity
+    }
+
     pub fn new(config: &SolverConfig, kernel: Kernel) -> Self {
         let (diffusion, diffusion_hyd) = molteni_colagrossi_2009::coefficients(config);
         let drag = config.bed_drag.enabled.then(|| DragParams {
@@ -439,7 +445,7 @@ impl<F: Lane> Centre<F> {
             hyd: k(p.diffusion_hyd),
             xsph: p.xsph_epsilon > 0.0,
             shift: p.shift_ah > 0.0,
-            shift_rho: p.shift_ah > 0.0 && p.shift_continuity,
+            shift_rho: p.shift_rho(),
         }
     }
 }

@@ -265,7 +265,7 @@ impl Solver {
         }
         let mixed = self.config.precision == Precision::Mixed;
         if mixed {
-            forces::mixed::pack(&self.particles, &self.eos, &mut self.data32);
+            forces::mixed::pack(&self.particles, &self.eos, &mut self.data32, self.params.shift_rho());
         } else {
             forces::pack(&self.particles, &self.eos, &mut self.data);
         }
