@@ -20,8 +20,8 @@ FROZEN=runs/defaults/frozen
 FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
-QUEUE_A=(1 2 5 8 4 1-60s)
-QUEUE_B=(3 6 7 8-60s)
+QUEUE_A=(1 2 5 8 1-60s)
+QUEUE_B=(3 6 4 7 8-60s)
 
 one() {  # one N | one N-60s: condition N to its end, or to 60 s of flow (resuming where a checkpoint exists)
   local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=1)
