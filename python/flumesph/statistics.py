@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _core
 from .column import statistics_start
 from .sampling import FlowState
 from .analysis import fit_ks, log_law, mean_confidence_interval, msep, relative_drift, stress_at_level
@@ -85,9 +86,7 @@ class FlumeStatistics:
         x, y, u = p["x"][fluid], p["y"][fluid], p["u"][fluid]
         above = y >= self.datum
         u_da = float(u[above].mean()) if above.any() else float("nan")
-        b = np.clip((np.mod(x, self.length) / self.bin_width).astype(int), 0, self.nbins - 1)
-        top = np.full(self.nbins, -np.inf)
-        np.maximum.at(top, b, y)
+        top = _core.column_tops(np.ascontiguousarray(np.mod(x, self.length)), np.ascontiguousarray(y), self.bin_width, 0.0, self.nbins, 0.0)
         top = top[np.isfinite(top)]
         surface = float(top.mean() + 0.5 * self.dy) if top.size else float("nan")
         return u_da, surface

@@ -244,6 +244,20 @@ fn half_chord<'py>(py: Python<'py>, y: PyReadonlyArray1<'py, f64>, r: f64, h_d: 
     l.into_pyarray(py)
 }
 
+/// The highest of the particles (x, y) in each of `nbins` x-bins `bin_width` wide from
+/// `x0`, plus `half_dy` (−∞ for an empty bin), as the mixing-length closure's column depth
+/// takes it before its neighbour maximum (flumesph_core::turbulence::mixing_length::column_tops).
+#[pyfunction]
+fn column_tops<'py>(py: Python<'py>, x: PyReadonlyArray1<'py, f64>, y: PyReadonlyArray1<'py, f64>, bin_width: f64, x0: f64, nbins: usize, half_dy: f64) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    let (x, y) = (x.as_slice()?, y.as_slice()?);
+    if x.len() != y.len() || nbins == 0 || !(bin_width > 0.0) {
+        return Err(PyValueError::new_err(format!("column_tops: x ({}) and y ({}) must have one length, nbins ({nbins}) and bin_width ({bin_width}) must be positive", x.len(), y.len())));
+    }
+    let mut out = Vec::new();
+    flumesph_core::turbulence::mixing_length::column_tops(x, y, &vec![true; x.len()], bin_width, x0, nbins, half_dy, &mut out);
+    Ok(out.into_pyarray(py))
+}
+
 /// The solver configuration a resolved case (`Case.to_dict()`) determines, as a dict: the
 /// derived quantities (h, the gravity vector, the SPS filter width, …) are computed here
 /// only (flumesph_core::case).
@@ -259,6 +273,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mixing_length, m)?)?;
     m.add_function(wrap_pyfunction!(half_chord, m)?)?;
     m.add_function(wrap_pyfunction!(solver_config, m)?)?;
+    m.add_function(wrap_pyfunction!(column_tops, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     let loops = PyDict::new(m.py());
     loops.set_item("f64", flumesph_core::forces::PAIR_LOOP_F64)?;

@@ -22,10 +22,28 @@ pub fn nu_t(y: Real, depth: Real, kappa: Real, lambda: Real, s: Real) -> Real {
     l * l * s
 }
 
+/// The highest fluid particle of each x-bin plus `half_dy`, −∞ where a bin holds none. Bins
+/// are `bin_width` wide from `x0`; a particle left of the first bin counts in it, one right of
+/// the last in the last. The statistics' surface elevation reads this too (flumesph.statistics).
+#[allow(clippy::too_many_arguments)]
+pub fn column_tops(x: &[Real], y: &[Real], is_fluid: &[bool], bin_width: Real, x0: Real, nbins: usize, half_dy: Real, out: &mut Vec<Real>) {
+    out.clear();
+    out.resize(nbins, Real::NEG_INFINITY);
+    for i in 0..x.len() {
+        if !is_fluid[i] {
+            continue;
+        }
+        let b = (((x[i] - x0) / bin_width).floor().max(0.0) as usize).min(nbins - 1);
+        out[b] = out[b].max(y[i] + half_dy);
+    }
+}
+
 /// Local column depth: the free surface of each x-bin taken as the highest fluid
-/// particle in the bin plus Δx/2 (the particle's own half-cell), then the maximum over
-/// the bin and its two neighbours so that one particle dipping below the surface does not
-/// open a hole. Bins are `bin_width` wide; periodic in x when `periodic` is set.
+/// particle in the bin plus Δx/2 (the particle's own half-cell, `column_tops`), then the
+/// maximum over the bin and its two neighbours so that one particle dipping below the
+/// surface does not open a hole. Bins are `bin_width` wide; periodic in x when `periodic` is
+/// set.
+#[allow(clippy::too_many_arguments)]
 pub fn column_surface(
     x: &[Real],
     y: &[Real],
@@ -37,15 +55,7 @@ pub fn column_surface(
     half_dx: Real,
     out: &mut Vec<Real>,
 ) {
-    out.clear();
-    out.resize(nbins, Real::NEG_INFINITY);
-    for i in 0..x.len() {
-        if !is_fluid[i] {
-            continue;
-        }
-        let b = (((x[i] - x0) / bin_width).floor().max(0.0) as usize).min(nbins - 1);
-        out[b] = out[b].max(y[i] + half_dx);
-    }
+    column_tops(x, y, is_fluid, bin_width, x0, nbins, half_dx, out);
     let raw = out.clone();
     for b in 0..nbins {
         let left = if b > 0 {
