@@ -11,6 +11,8 @@ KAPPA = 0.41
 LOG_LAW_CONSTANT = 8.5
 NEZU_NAKAGAWA_U = 2.30  # U_rms/u* = 2.30 exp(−y/H)
 NEZU_NAKAGAWA_V = 1.27  # V_rms/u* = 1.27 exp(−y/H)
+NEZU_NAKAGAWA_W = 1.63  # W_rms/u* = 1.63 exp(−y/H), the spanwise component
+BRADSHAW_A1 = 0.3  # −u'v' = a₁ k in a shear layer (Bradshaw, Ferriss & Atwell 1967)
 
 
 # velocity -------------------------------------------------------------------------------
@@ -129,6 +131,20 @@ def nezu_nakagawa(y: np.ndarray, depth: float) -> tuple[np.ndarray, np.ndarray]:
     """(U_rms/u*, V_rms/u*) of Nezu & Nakagawa (1993) at heights y/H."""
     e = np.exp(-np.asarray(y) / depth)
     return NEZU_NAKAGAWA_U * e, NEZU_NAKAGAWA_V * e
+
+
+def modelled_intensities(tau_sps_pa: np.ndarray, rho: float = 1000.0) -> dict[str, np.ndarray]:
+    """The turbulence a closure's shear stress stands for, not in the resolved field: k from
+    Bradshaw's structural relation −u'v' = a₁ k (a₁ = 0.3, −u'v' = τ_sps/ρ), split into the
+    intensities by Nezu & Nakagawa's anisotropy (u'² : v'² : w'² = 2.30² : 1.27² : 1.63²).
+    Returns k (m²/s²) and the r.m.s. u and v (m/s); NaN where τ_sps is."""
+    k = np.abs(np.asarray(tau_sps_pa, dtype=float)) / rho / BRADSHAW_A1
+    total = NEZU_NAKAGAWA_U**2 + NEZU_NAKAGAWA_V**2 + NEZU_NAKAGAWA_W**2
+    return {
+        "k_m2s2": k,
+        "u_rms_ms": np.sqrt(2.0 * k * NEZU_NAKAGAWA_U**2 / total),
+        "v_rms_ms": np.sqrt(2.0 * k * NEZU_NAKAGAWA_V**2 / total),
+    }
 
 
 # water surface ------------------------------------------------------------------------

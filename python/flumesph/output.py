@@ -150,7 +150,7 @@ class TimeSeries:
         return "\n".join(lines) + "\n"
 
 
-PROFILE_COLUMNS = ("y_m", "u_ms", "v_ms", "u_rms_ms", "v_rms_ms", "tau_pa", "nu_t_m2s", "column_u_ms")
+PROFILE_COLUMNS = ("y_m", "u_ms", "v_ms", "u_rms_ms", "v_rms_ms", "tau_pa", "nu_t_m2s", "column_u_ms", "u_rms_modelled_ms", "v_rms_modelled_ms")
 
 
 def profiles_csv(prof: Mapping[str, Any]) -> str:

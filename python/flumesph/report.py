@@ -174,6 +174,10 @@ def fig14(run, plt, path):
     fig, ax = plt.subplots(figsize=(4.5, 5))
     ax.plot(prof["u_rms_ms"] / us, prof["y_m"] / H, "o", ms=3, label="U_rms/u*, SPH")
     ax.plot(prof["v_rms_ms"] / us, prof["y_m"] / H, "s", ms=3, label="V_rms/u*, SPH")
+    if "u_rms_modelled_ms" in prof and np.isfinite(prof["u_rms_modelled_ms"]).any():
+        # what the closure's stress stands for (Bradshaw a₁ = 0.3, N&N anisotropy), apart
+        ax.plot(prof["u_rms_modelled_ms"] / us, prof["y_m"] / H, "^", ms=3, mfc="none", color="C3", label="U_rms/u*, MODELLED (closure)")
+        ax.plot(prof["v_rms_modelled_ms"] / us, prof["y_m"] / H, "v", ms=3, mfc="none", color="C4", label="V_rms/u*, MODELLED (closure)")
     y = np.linspace(0, H, 50)
     nu, nv = an.nezu_nakagawa(y, H)
     ax.plot(nu, y / H, "-", label="2.30 exp(−y/H)")

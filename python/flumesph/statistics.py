@@ -23,7 +23,7 @@ import numpy as np
 from . import _core
 from .column import statistics_start
 from .sampling import FlowState
-from .analysis import fit_ks, log_law, mean_confidence_interval, msep, relative_drift, stress_at_level
+from .analysis import fit_ks, log_law, mean_confidence_interval, modelled_intensities, msep, relative_drift, stress_at_level
 
 
 def window_is_steady(u: np.ndarray, window_s: float, drift_pct_per_s: float, tolerance: float, drift_tolerance: float) -> bool | None:
@@ -77,7 +77,9 @@ class FlumeStatistics:
         self.surface: list[float] = []
         shape = (len(self.py), len(self.px))
         self.n = np.zeros(shape)
-        self.sums = {k: np.zeros(shape) for k in ("u", "u2", "v", "v2", "uv", "tau", "nu_t")}
+        self.sums = {k: np.zeros(shape) for k in ("u", "u2", "v", "v2", "uv", "tau", "nu_t", "tau_sps")}
+        # the closure's part of τ = ρ(ν₀ + ν_t)S is τ ν_t/(ν₀ + ν_t), sample by sample
+        self.nu0 = case["fluid.viscosity"] if case["numerics.viscosity"] == "laminar" else 0.0
         self.samples = 0
 
     def measure(self, p: dict[str, np.ndarray]) -> tuple[float, float]:
@@ -103,7 +105,9 @@ class FlumeStatistics:
             ok = (q["shepard"] > 0.5) & np.isfinite(q["u"])
             okr = ok.reshape(X.shape)
             self.n += okr
-            for key, val in (("u", q["u"]), ("u2", q["u"] ** 2), ("v", q["v"]), ("v2", q["v"] ** 2), ("uv", q["u"] * q["v"]), ("tau", q["tau_xy"]), ("nu_t", q["nu_t"])):
+            with np.errstate(invalid="ignore", divide="ignore"):
+                sps = np.where(q["nu_t"] > 0, q["tau_xy"] * q["nu_t"] / (self.nu0 + q["nu_t"]), 0.0)
+            for key, val in (("u", q["u"]), ("u2", q["u"] ** 2), ("v", q["v"]), ("v2", q["v"] ** 2), ("uv", q["u"] * q["v"]), ("tau", q["tau_xy"]), ("nu_t", q["nu_t"]), ("tau_sps", sps)):
                 self.sums[key] += np.where(ok, val, 0.0).reshape(X.shape)
             self.samples += 1
         return {"depth_averaged_velocity_ms": u_da, "surface_elevation_m": surface}
@@ -118,6 +122,8 @@ class FlumeStatistics:
         self.samples, self.start = int(state["samples"]), float(state["start"])
         self.n = state["n"]
         self.sums = dict(state["sums"])
+        # a checkpoint from before the modelled stress was summed: its profile is unknown
+        self.sums.setdefault("tau_sps", np.full_like(self.n, np.nan, dtype=float))
 
     # results ------------------------------------------------------------------------
     def window(self) -> np.ndarray:
@@ -135,8 +141,10 @@ class FlumeStatistics:
         out = {
             "u": m["u"], "v": m["v"],
             "u_var": np.clip(m["u2"] - m["u"] ** 2, 0.0, None), "v_var": np.clip(m["v2"] - m["v"] ** 2, 0.0, None),
-            "uv_cov": m["uv"] - m["u"] * m["v"], "tau": m["tau"], "nu_t": m["nu_t"],
+            "uv_cov": m["uv"] - m["u"] * m["v"], "tau": m["tau"], "nu_t": m["nu_t"], "tau_sps": m["tau_sps"],
         }
+        modelled = modelled_intensities(m["tau_sps"], self.case["fluid.density"])
+        out.update(k_modelled=modelled["k_m2s2"], u_var_modelled=modelled["u_rms_ms"] ** 2, v_var_modelled=modelled["v_rms_ms"] ** 2)
         return {k: np.where(wet, v, np.nan) for k, v in out.items()}
 
     def dataset(self):
@@ -151,6 +159,10 @@ class FlumeStatistics:
             "u": ("m/s", "time-mean streamwise velocity"), "v": ("m/s", "time-mean bed-normal velocity"),
             "u_var": ("m2/s2", "variance of u"), "v_var": ("m2/s2", "variance of v"), "uv_cov": ("m2/s2", "covariance u'v'"),
             "tau": ("Pa", "time-mean total shear stress rho (nu + nu_t)(du/dy + dv/dx)"), "nu_t": ("m2/s", "time-mean eddy viscosity"),
+            "tau_sps": ("Pa", "time-mean shear stress of the closure rho nu_t (du/dy + dv/dx) (modelled, not resolved)"),
+            "k_modelled": ("m2/s2", "MODELLED turbulent kinetic energy the closure stands for: |tau_sps|/(rho a1), Bradshaw a1 = 0.3 (not in the resolved field)"),
+            "u_var_modelled": ("m2/s2", "MODELLED variance of u: 2k 2.30^2/(2.30^2 + 1.27^2 + 1.63^2), Nezu & Nakagawa anisotropy (not resolved)"),
+            "v_var_modelled": ("m2/s2", "MODELLED variance of v: 2k 1.27^2/(2.30^2 + 1.27^2 + 1.63^2), Nezu & Nakagawa anisotropy (not resolved)"),
         }
         data = {}
         for k, a in f.items():
@@ -178,6 +190,8 @@ class FlumeStatistics:
             "v_rms_ms": np.sqrt(f["v_var"]).mean(axis=1),
             "tau_pa": f["tau"].mean(axis=1),
             "nu_t_m2s": f["nu_t"].mean(axis=1),
+            "u_rms_modelled_ms": np.sqrt(f["u_var_modelled"]).mean(axis=1),
+            "v_rms_modelled_ms": np.sqrt(f["v_var_modelled"]).mean(axis=1),
         }
 
     def summary(self) -> dict[str, Any]:

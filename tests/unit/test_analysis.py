@@ -135,3 +135,20 @@ def test_no_celerity_without_a_travelling_pattern():
     _, _, together, dt = synthetic_gauges(rng, common=True)
     fit = an.celerity_fit(together, x, dt)
     assert fit["celerity_ms"] is None and "zero lag" in fit["verdict"], fit
+
+
+def test_modelled_intensities_follow_bradshaw_and_nezu_nakagawa():
+    from flumesph.analysis import modelled_intensities
+
+    k = np.array([0.0, 1e-3, 4e-3])
+    tau = 1000.0 * 0.3 * k  # −u'v' = a₁ k, a₁ = 0.3, ρ = 1000 kg/m³
+    m = modelled_intensities(-tau)  # the sign of the stress does not matter
+    assert np.allclose(m["k_m2s2"], k, rtol=1e-14)
+    # u'² + v'² + w'² = 2k with w'/v' = 1.63/1.27; u'/v' = 2.30/1.27
+    w2 = m["v_rms_ms"] ** 2 * (1.63 / 1.27) ** 2
+    assert np.allclose(m["u_rms_ms"] ** 2 + m["v_rms_ms"] ** 2 + w2, 2 * k, rtol=1e-12)
+    assert np.allclose(m["u_rms_ms"][1:] / m["v_rms_ms"][1:], 2.30 / 1.27, rtol=1e-12)
+    # against N&N itself: k/u*² = ½(2.30² + 1.27² + 1.63²) e^{−2y/H} gives back 2.30 e^{−y/H}
+    u_star, e = 0.04, np.exp(-0.5)
+    k_nn = 0.5 * (2.30**2 + 1.27**2 + 1.63**2) * u_star**2 * e**2
+    assert modelled_intensities(np.array([1000 * 0.3 * k_nn]))["u_rms_ms"][0] / u_star == pytest.approx(2.30 * e, rel=1e-12)

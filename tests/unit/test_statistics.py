@@ -33,6 +33,28 @@ def test_accumulators_match_numpy_on_the_samples(monkeypatch):
         # running sums of squares minus squared means: rounding ~1e-16 · u² / var
         assert np.allclose(got, ref[wet], rtol=1e-9, atol=1e-12), name
     assert f["u"].shape == shape
+    # the closure's part of each sample's stress, τ ν_t/(ν₀ + ν_t), averaged apart from τ
+    nu0 = case["fluid.viscosity"]
+    tau = np.array([q["tau_xy"] for q in samples])
+    nu_t = np.array([q["nu_t"] for q in samples])
+    sps = (tau * nu_t / (nu0 + nu_t)).mean(0)
+    assert np.allclose(f["tau_sps"].ravel()[wet], sps[wet], rtol=1e-9, atol=1e-12)
+    assert np.all(np.abs(f["tau_sps"].ravel()[wet]) <= np.abs(f["tau"].ravel()[wet]) * (1 + 1e-12) + 1e-15)
+    # the modelled intensities are their own columns; the resolved ones are the samples' own
+    prof = sim.profiles()
+    assert np.nanmax(prof["u_rms_modelled_ms"]) > 10 * np.nanmax(prof["u_rms_ms"])
+
+
+def test_a_checkpoint_from_before_the_modelled_stress_leaves_it_unknown():
+    case = Case.preset("condition-1").with_overrides({"numerics.dx": 0.003, "time.t_end": 0.05, "statistics.start": 0.0, "statistics.interval": 0.01, "surface.gauges": False})
+    sim = Simulation(case)
+    sim.run()
+    state = sim.statistics.state_dict()
+    del state["sums"]["tau_sps"]
+    other = FlumeStatistics(case)
+    other.load_state_dict(state)
+    prof = other.profiles()
+    assert np.isnan(prof["u_rms_modelled_ms"]).all() and np.isfinite(prof["u_rms_ms"]).any()
 
 
 def test_probe_is_exact_for_a_linear_field_on_lattice_symmetric_points():
