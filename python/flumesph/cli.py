@@ -232,7 +232,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
     sweep = load_sweep(args.sweep)
     out = Path(args.out) if args.out else Path("runs") / sweep.name
-    df = run_sweep(sweep, out, scheduler=args.scheduler, workers=args.workers, threads_per_run=args.threads_per_run, progress=not args.no_progress)
+    try:
+        df = run_sweep(sweep, out, scheduler=args.scheduler, workers=args.workers, threads_per_run=args.threads_per_run, progress=not args.no_progress)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted; the finished runs and the others' checkpoints are in {out}\ncontinue with the same command: the finished runs are skipped, the others resume", file=sys.stderr)
+        return EXIT_INTERRUPTED
     if not args.no_report:
         from .sweep_report import write_sweep_report
 

@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 from .case import Case, _flatten, decode_case_bytes
-from .errors import CaseError, InstabilityError
+from .errors import CaseError, InstabilityError, OutputError
 
 TOP_KEYS = ("base", "name", "description", "set", "grid", "runs")
 # the summary numbers of a row, with their 95 % half-widths where the run has one
@@ -193,6 +193,9 @@ def load_sweep(path: str | Path) -> Sweep:
                 swept = {"base": run_base, **swept}
             planned.append((name, run_base, swept))
             parameters += [k for k in swept if k not in parameters]
+    for where, keys in ((f"{path}: [set]", common), *((f"{path}: run {name or run_name(swept) or i + 1}", swept) for i, (name, _, swept) in enumerate(planned))):
+        if "numerics.threads" in keys:
+            raise CaseError(f"{where}: numerics.threads is set by flumesph sweep --threads-per-run (each run's solver threads), not in the sweep file")
     out: list[PlannedRun] = []
     for i, (name, run_base, swept) in enumerate(planned):
         label = name or run_name(swept) or f"run-{i + 1:03d}"
@@ -394,16 +397,29 @@ def run_sweep(
     from .resources import estimate
 
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    sweep.write_plan(out)
-    records = read_records(sweep, out)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"--out {out} is a file, not a directory for the sweep's runs")
     if scheduler is None:
         n = plan_workers(workers, threads_per_run)
+    elif workers is not None:
+        raise CaseError("--workers is for the local cluster; with --scheduler the workers are the ones started for that scheduler")
+    if threads_per_run < 1:
+        raise CaseError(f"--threads-per-run ({threads_per_run}) must be at least 1")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"cannot make the sweep directory {out}: {e.strerror}") from None
+    if scheduler is None:
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=50)
         client = Client(cluster)
     else:
         cluster = None
-        client = Client(scheduler, timeout="30s")
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, ValueError, TypeError) as e:
+            raise CaseError(f"--scheduler {scheduler}: cannot reach a Dask scheduler there ({e}); start one with `dask scheduler` and give its address, e.g. tcp://HOST:8786") from None
+    sweep.write_plan(out)
+    records = read_records(sweep, out)
     try:
         link = getattr(client, "dashboard_link", None)
         print(f"{sweep.name}: {len(sweep.runs)} runs on {'a local cluster of ' + str(len(client.scheduler_info()['workers'])) + ' workers' if cluster else 'the scheduler at ' + scheduler}"

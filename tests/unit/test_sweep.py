@@ -3,6 +3,7 @@ cluster end to end, a failing run beside finished ones, a resume after a killed 
 separately started scheduler and worker on loopback."""
 import json
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -86,6 +87,24 @@ def test_the_cli_refuses_a_bad_sweep_before_anything_starts(tmp_path):
     assert r.returncode == 2
     assert r.stderr.startswith("error: ") and "run numerics.cfl=2.0: numerics.cfl" in r.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_bad_arguments_get_one_clear_line_each(tmp_path):
+    path = sweep_file(tmp_path, '[grid]\n"fluid.sound_speed" = [15.0]\n')
+    (tmp_path / "afile").write_text("")
+    port = _free_port()  # nothing listens there
+    for args, message in [
+        (["--out", str(tmp_path / "afile")], "is a file, not a directory"),
+        (["--scheduler", f"tcp://127.0.0.1:{port}", "--out", str(tmp_path / "o1")], f"--scheduler tcp://127.0.0.1:{port}: cannot reach a Dask scheduler there"),
+        (["--scheduler", f"tcp://127.0.0.1:{port}", "--workers", "2", "--out", str(tmp_path / "o2")], "--workers is for the local cluster"),
+        (["--threads-per-run", "0", "--out", str(tmp_path / "o3")], r"--threads-per-run \(0\) must be at least 1"),
+    ]:
+        r = cli("sweep", str(path), "--no-progress", *args)
+        lines = r.stderr.strip().splitlines()
+        assert r.returncode == 2 and len(lines) == 1 and lines[0].startswith("error: ") and re.search(message, lines[0]), (args, r.stderr)
+    threads = sweep_file(tmp_path, '[grid]\n"numerics.threads" = [1, 2]\n', name="t.toml")
+    with pytest.raises(CaseError, match=r"run numerics.threads=1: numerics.threads is set by flumesph sweep --threads-per-run"):
+        load_sweep(threads)
 
 
 def test_workers_times_threads_may_not_oversubscribe_the_cores():
