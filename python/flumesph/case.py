@@ -17,7 +17,7 @@ from typing import Any, Mapping
 import tomli_w
 
 from .errors import CaseError
-from .schema import BY_KEY, FIELDS, SECTIONS, VALIDATED, Field
+from .schema import BY_KEY, FIELDS, RESOLVED_BED, SECTIONS, VALIDATED, Field
 
 
 # A case file is a few kB; a larger one is refused before it is parsed.
@@ -203,6 +203,10 @@ class Case:
         for layer in layers:
             for k, v in layer.items():
                 values[k] = _check_field(BY_KEY[k], v)
+        if values["bed.model"] == "resolved":
+            for k, v in RESOLVED_BED.items():
+                if k not in given:
+                    values[k] = v
         self._values = values
         self._preset = preset
         self._given = given
@@ -335,15 +339,20 @@ class Case:
     def datum(self) -> float:
         """y₀, m: the level above which water depth and depth-averaged velocity are
         measured (h_d − bed.datum_below_top over a sphere bed, the flume bed otherwise)."""
-        if self["domain.kind"] == "flume" and self["bed.drag"]:
+        if self.sphere_bed:
             return max(0.0, self["bed.roughness_height"] - self["bed.datum_below_top"])
         return 0.0
+
+    @property
+    def sphere_bed(self) -> bool:
+        """Whether the flume has a bed of spheres, as a drag term or resolved."""
+        return self["domain.kind"] == "flume" and (self["bed.drag"] or self["bed.model"] == "resolved")
 
     @property
     def roughness_top(self) -> float:
         """The level (m above the flume bed) at which the bed shear stress is read: the
         sphere tops h_d over a sphere bed, the flume bed otherwise."""
-        return self["bed.roughness_height"] if self["bed.drag"] else 0.0
+        return self["bed.roughness_height"] if self.sphere_bed else 0.0
 
     def shear_velocity(self, water_depth: float) -> float:
         """u*, m/s: `reference.shear_velocity` if given, else (g h_w S₀)^½ for the water
@@ -423,6 +432,16 @@ class Case:
                 raise CaseError(
                     f"bed.roughness_height ({v['bed.roughness_height']:g} m) must not exceed bed.sphere_diameter ({v['bed.sphere_diameter']:g} m): the sphere tops sit at h_d"
                 )
+        if v["bed.model"] == "resolved":
+            if kind != "flume":
+                raise CaseError(f'bed.model ("resolved") needs domain.kind = "flume", not "{kind}"')
+            if v["numerics.boundary"] != "dbc":
+                raise CaseError(f'numerics.boundary ("{v["numerics.boundary"]}") must be "dbc" with bed.model = "resolved": the modified DBC mirrors across flat wall lines only')
+            n = round(v["domain.length"] / v["bed.sphere_diameter"])
+            if n < 1 or abs(n * v["bed.sphere_diameter"] - v["domain.length"]) > 1e-6 * v["domain.length"]:
+                raise CaseError(f"domain.length ({v['domain.length']:g} m) must hold a whole number of spheres of bed.sphere_diameter ({v['bed.sphere_diameter']:g} m) with bed.model = \"resolved\": the bed repeats with the period")
+            if not 0 < v["bed.roughness_height"] <= v["bed.sphere_diameter"]:
+                raise CaseError(f"bed.roughness_height ({v['bed.roughness_height']:g} m) must be in (0, bed.sphere_diameter = {v['bed.sphere_diameter']:g} m] with bed.model = \"resolved\": the sphere tops above the flume bed")
         if v["initial.velocity"] == "column":
             if kind != "flume":
                 raise CaseError(f'initial.velocity ("column") needs domain.kind = "flume", not "{kind}"')

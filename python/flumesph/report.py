@@ -110,7 +110,7 @@ def fig08(run, plt, path):
     if ks > 0 and us > 0:
         y = np.linspace(max(1e-3, c["bed.roughness_height"] - y0), _surface(run) - y0, 50)
         ax.plot(an.log_law(y, us, ks), y * 1e3, "--", label=f"log law (k_s = {ks * 1e3:g} mm, u* = {us:.3f} m/s)")
-    if c["bed.drag"]:
+    if c.sphere_bed:
         ax.axhline((c["bed.roughness_height"] - y0) * 1e3, color="0.6", lw=0.8, label="sphere tops")
     ax.set(xlabel="u (m/s)", ylabel="y above the datum (mm)", title="Fig. 8: velocity profile")
     ax.legend(fontsize=7)

@@ -110,6 +110,8 @@ FIELDS: tuple[Field, ...] = (
     F("turbulence.depth", "choice", "column", "", "H in the mixing length: the local column depth (free surface of each 2h-wide column) or the initial depth.", choices=("column", "initial")),
     F("turbulence.depth_update_interval", "int", 10, "steps", "Steps between updates of the column depth.", low=1, high=1_000_000),
     # bed
+    F("bed.model", "choice", "drag", "", "How the bed of spheres acts on the flow. drag: the drag term of bed.drag on the fluid inside the roughness layer (the paper's); resolved: the spheres as wall particles on the section of the layer (circles of diameter bed.sphere_diameter along the flume, their tops at bed.roughness_height, domain.length a whole number of diameters), no drag term; unless given, numerics.boundary = \"dbc\" and numerics.density_diffusion = \"fourtakas\" (docs/physics.md, \"The resolved bed\").", choices=("drag", "resolved")),
+    F("bed.section", "choice", "centreline", "", "bed.model = \"resolved\": which section of the hexagonal sphere layer. centreline: through the sphere centres (circles of diameter D); staggered: D/4 across (circles √3/2 D across with the same centres: lower tops, deeper gaps).", choices=("centreline", "staggered")),
     F("bed.drag", "bool", False, "", "Drag of a bed of spheres on fluid inside the roughness layer (paper Eq. 14-16)."),
     F("bed.sphere_diameter", "float", 0.025, "m", "Sphere diameter D.", low=0.0, low_open=True, high=1.0),
     F("bed.roughness_height", "float", 0.01, "m", "h_d: height of the sphere tops above the flume bed.", low=0.0, high=1.0),
@@ -175,5 +177,13 @@ VALIDATED: dict[str, dict[str, Any]] = {
         "numerics.density_filter": "none",
         "numerics.density_diffusion": "fourtakas",
     },
+}
+# What bed.model = "resolved" changes in the fields not given, in either scheme: the modified
+# DBC mirrors across flat wall lines only; over the curved walls the particle pressures
+# scatter 48 % of ρ₀gH around hydrostatic at 0.5 s without density diffusion and 0.6 % with
+# Fourtakas' (still water over condition 1's bed at 3 mm, docs/validation.md).
+RESOLVED_BED: dict[str, Any] = {
+    "numerics.boundary": "dbc",
+    "numerics.density_diffusion": "fourtakas",
 }
 SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(f.key.split(".")[0] for f in FIELDS if "." in f.key))

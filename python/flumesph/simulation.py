@@ -491,7 +491,7 @@ def still_tank_sigma(case) -> float | None:
     dx = case["numerics.dx"]
     length = max(0.06, 20 * dx)
     still = case.with_overrides({
-        "domain.length": length, "domain.slope": 0.0, "initial.velocity": "rest", "bed.drag": False,
+        "domain.length": length, "domain.slope": 0.0, "initial.velocity": "rest", "bed.drag": False, "bed.model": "drag",
         "body_force.x": 0.0, "body_force.y": 0.0, "time.t_end": STILL_TANK_DURATION_S, "statistics.start": 0.0,
         "surface.x_start": "auto", "surface.x_end": "auto", "surface.spacing": min(case["surface.spacing"], length / 10),
     })

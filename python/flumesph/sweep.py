@@ -285,7 +285,7 @@ def table(sweep: Sweep, records: Mapping[str, Mapping[str, Any]]):
         for k in sweep.parameters:
             row[k] = _base_label(str(run.swept.get(k, run.base))) if k == "base" else run.swept.get(k, run.case()[k])
         case = run.case()
-        if case["domain.kind"] == "flume" and case["bed.drag"]:
+        if case.sphere_bed and case["bed.drag"]:
             try:
                 row["column_velocity_ms"] = solve_case(case).depth_averaged_velocity_ms
             except ValueError:

@@ -38,6 +38,8 @@ CASES = {
     "still-water": ("still-water", {"numerics.dx": 0.004, "domain.length": 0.04, "domain.fluid_blocks": [{"x": [0.0, 0.04], "y": [0.0, 0.03]}], "time.t_end": 1.5e-3, **SCHEDULES}),
     "poiseuille": ("poiseuille", {"time.t_end": 0.02}),
     "incline": ("incline", {"time.t_end": 2e-3, **SCHEDULES}),
+    # the spheres as wall particles in place of the drag term
+    "condition-1-resolved": ("condition-1", {"bed.model": "resolved", "numerics.dx": 0.003, "domain.length": 0.05, "time.t_end": 1.5e-3, "statistics.start": 0.0, **SCHEDULES}),
 }
 
 

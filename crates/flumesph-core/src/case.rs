@@ -117,8 +117,28 @@ pub enum DragForm {
     ResolutionIndependent,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BedModel {
+    /// The sphere layer as a drag term on the fluid particles in it (bed/drag.rs).
+    Drag,
+    /// The spheres as wall particles on the section of the layer (geometry::SphereSection).
+    Resolved,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BedSection {
+    /// Through the spheres' centres: circles of diameter D.
+    Centreline,
+    /// D/4 across from the centres: circles of diameter √3/2 D.
+    Staggered,
+}
+
 #[derive(Debug, Clone, Deserialize)]
 pub struct Bed {
+    pub model: BedModel,
+    pub section: BedSection,
     pub drag: bool,
     pub sphere_diameter: Real,
     pub roughness_height: Real,
@@ -138,9 +158,28 @@ impl Case {
     pub fn geometry(&self) -> GeometrySpec {
         let d = &self.domain;
         match d.kind {
+            DomainKind::Flume if self.bed.model == BedModel::Resolved => GeometrySpec::SphereBed {
+                length: d.length,
+                depth: d.depth,
+                diameter: self.bed.sphere_diameter,
+                top: self.bed.roughness_height,
+                staggered: self.bed.section == BedSection::Staggered,
+            },
             DomainKind::Flume => GeometrySpec::Flume { length: d.length, depth: d.depth },
             DomainKind::Channel => GeometrySpec::Channel { length: d.length, height: d.height },
             DomainKind::Tank => GeometrySpec::Tank { length: d.length, height: d.height, fluid_blocks: d.fluid_blocks.clone() },
+        }
+    }
+
+    /// The level the mixing length is measured from, m: a resolved bed's mean surface
+    /// (SphereSection::mean_surface over the laid-out length), the flume bed otherwise.
+    pub fn zero_plane(&self) -> Real {
+        match self.geometry() {
+            GeometrySpec::SphereBed { length, diameter, top, staggered, .. } => {
+                let period = (length / self.numerics.dx).round().max(1.0) * self.numerics.dx;
+                crate::geometry::SphereSection::new(period, diameter, top, staggered).map_or(0.0, |b| b.mean_surface())
+            }
+            _ => 0.0,
         }
     }
 
@@ -180,12 +219,14 @@ impl Case {
             mixing_length: MixingLengthConfig {
                 kappa: t.kappa,
                 lambda: t.lambda,
+                origin: self.zero_plane(),
                 total_depth: self.domain.depth,
                 depth_source: t.depth,
                 depth_update_interval: t.depth_update_interval,
             },
             bed_drag: BedDragConfig {
-                enabled: b.drag,
+                // a resolved bed is its own resistance
+                enabled: b.drag && b.model == BedModel::Drag,
                 sphere_diameter: b.sphere_diameter,
                 roughness_height: b.roughness_height,
                 drag_coefficient: b.drag_coefficient,
@@ -237,7 +278,7 @@ mod tests {
                 "density_band": 0.2, "adaptive_threads": true, "threads": 0, "precision": "f64", "scheme": "validated"}},
             "turbulence": {{"model": "mixing-length", "smagorinsky_cs": 0.12, "ci": 0.0066, "filter_width": {filter_width}, "kappa": 0.41,
                 "lambda": 0.09, "depth": "column", "depth_update_interval": 10}},
-            "bed": {{"drag": true, "sphere_diameter": 0.025, "roughness_height": 0.01, "drag_coefficient": 0.8, "unit_width": 0.43,
+            "bed": {{"model": "drag", "section": "centreline", "drag": true, "sphere_diameter": 0.025, "roughness_height": 0.01, "drag_coefficient": 0.8, "unit_width": 0.43,
                 "datum_below_top": 0.004, "drag_form": "{drag_form}"}},
             "body_force": {{"x": 0.0, "y": 0.0}}
         }}"#

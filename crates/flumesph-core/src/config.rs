@@ -142,6 +142,11 @@ pub enum DepthSource {
 pub struct MixingLengthConfig {
     pub kappa: Real,
     pub lambda: Real,
+    /// The level the mixing length's y and H are measured from, m above the flume bed: 0
+    /// (the zero-velocity level of the drag model's flat bed), or a resolved bed's zero-plane
+    /// (geometry::SphereSection::mean_surface).
+    #[serde(default)]
+    pub origin: Real,
     /// Total depth H above the flume bed (the zero-velocity level) used when
     /// `depth_source = initial`, m.
     pub total_depth: Real,
@@ -314,6 +319,7 @@ impl SolverConfig {
             mixing_length: MixingLengthConfig {
                 kappa: 0.41,
                 lambda: 0.09,
+                origin: 0.0,
                 total_depth: 0.046,
                 depth_source: DepthSource::Column,
                 depth_update_interval: 10,

@@ -31,6 +31,12 @@ pub struct Block {
 pub enum GeometrySpec {
     /// Periodic in x, a bed of wall particles at y = 0, free surface at y = depth.
     Flume { length: Real, depth: Real },
+    /// A flume whose bed is a row of spheres resolved as wall particles: the section of the
+    /// sphere layer (circles of diameter `diameter` along the flume, their tops at `top`
+    /// above the flume bed y = 0, the flume bed below), periodic in x, free surface at y =
+    /// depth. `staggered`: the section D/4 off the spheres' centreline, whose circles are
+    /// √3/2 D across with the same centres, so lower tops and deeper gaps.
+    SphereBed { length: Real, depth: Real, diameter: Real, top: Real, staggered: bool },
     /// Periodic in x, walls at y = 0 and y = height.
     Channel { length: Real, height: Real },
     /// Closed walls at x = 0, x = length and y = 0 up to `height`; fluid blocks inside.
@@ -106,6 +112,77 @@ pub struct Layout {
     pub row_spacing: Real,
 }
 
+/// The section of a row of spheres on the flume bed (GeometrySpec::SphereBed): circles of
+/// radius r centred at ((k + ½) L/n, y_c) for the n = L/D spheres of a period L, and the half
+/// plane y < 0 of the flume bed below.
+#[derive(Debug, Clone, Copy)]
+pub struct SphereSection {
+    pub period: Real,
+    pub count: usize,
+    pub radius: Real,
+    pub centre_y: Real,
+}
+
+impl SphereSection {
+    /// The section of spheres of `diameter` whose tops are at `top` above the flume bed, in
+    /// a period `period` that holds a whole number of them (to 5 % of D); `staggered`: D/4 off their
+    /// centreline (radius √(R² − (D/4)²), the same centres).
+    pub fn new(period: Real, diameter: Real, top: Real, staggered: bool) -> Result<Self, CoreError> {
+        if !(diameter > 0.0) {
+            return Err(CoreError::config("bed.sphere_diameter", format!("{diameter} must be positive for bed.model = \"resolved\"")));
+        }
+        // the laid-out length is whole Δx, so the spheres sit period/count apart, within
+        // Δx/2 of D (their diameter stays D)
+        let count = (period / diameter).round() as usize;
+        if count == 0 || (count as Real * diameter - period).abs() > 0.05 * diameter {
+            return Err(CoreError::config(
+                "domain.length",
+                format!("{period} m must hold a whole number of spheres of bed.sphere_diameter = {diameter} m for bed.model = \"resolved\" (the bed repeats with the period)"),
+            ));
+        }
+        if !(top > 0.0 && top <= diameter) {
+            return Err(CoreError::config("bed.roughness_height", format!("{top} m must be in (0, bed.sphere_diameter = {diameter} m] for bed.model = \"resolved\": the sphere tops above the flume bed")));
+        }
+        let r_sphere = 0.5 * diameter;
+        let offset = if staggered { 0.25 * diameter } else { 0.0 };
+        Ok(SphereSection { period, count, radius: (r_sphere * r_sphere - offset * offset).sqrt(), centre_y: top - r_sphere })
+    }
+
+    /// Height of the section's highest point above the flume bed, m.
+    pub fn top(&self) -> Real {
+        self.centre_y + self.radius
+    }
+
+    /// The mean height of the bed's surface over a period, m above the flume bed: the
+    /// zero-plane the mixing length is measured from over a resolved bed (about 0.73 h_d for
+    /// condition 1's centreline section). The surface is the highest circle's top or the
+    /// flume bed, averaged over the pitch by the midpoint rule on 4000 points (to ~1e-7 m).
+    pub fn mean_surface(&self) -> Real {
+        let pitch = self.period / self.count as Real;
+        let n = 4000;
+        let sum: Real = (0..n)
+            .map(|k| {
+                let xi = (k as Real + 0.5) / n as Real * pitch - 0.5 * pitch;
+                let w = self.radius * self.radius - xi * xi;
+                if w > 0.0 { (self.centre_y + w.sqrt()).max(0.0) } else { 0.0 }
+            })
+            .sum();
+        sum / n as Real
+    }
+
+    /// Signed distance from (x, y) to the solid (negative inside), m: the least of the
+    /// circles' and the flume bed's (exact outside; inside, the depth under the nearest).
+    pub fn signed_distance(&self, x: Real, y: Real) -> Real {
+        let pitch = self.period / self.count as Real;
+        // the nearest centre in x, periodically
+        let k = ((x / pitch) - 0.5).round();
+        let mut dx = x - (k + 0.5) * pitch;
+        dx -= self.period * (dx / self.period).round();
+        let d_circle = (dx * dx + (y - self.centre_y) * (y - self.centre_y)).sqrt() - self.radius;
+        d_circle.min(y)
+    }
+}
+
 /// One row of `nx` wall particles at height y (wall layer k: odd layers staggered by Δx/2).
 fn wall_row(p: &mut Particles, nx: usize, dx: Real, k: usize, y: Real, rho: Real, mass: Real) {
     let off = if k % 2 == 1 { 0.5 * dx } else { 0.0 };
@@ -162,6 +239,43 @@ pub fn build(
                 row_spacing: dy,
                 wall_planes: Some(WallPlanes { y_lo: Some(0.0), ..Default::default() }),
             })
+        }
+        GeometrySpec::SphereBed { length, depth, diameter, top, staggered } => {
+            let nx = cells("domain.length", *length, dx)?;
+            let ny = cells("domain.depth", *depth, dx)?;
+            let dy = *depth / ny as Real;
+            let l = nx as Real * dx;
+            let bed = SphereSection::new(l, *diameter, *top, *staggered)?;
+            // walls: the half-spacing checkerboard of the flat bed's staggered layers, the
+            // points from the solid's surface (less the offset) to wall_layers Δx/2 into it
+            let (deep, shallow) = (-(wall_layers as Real * 0.5 + wall_offset) * dx, -wall_offset * dx);
+            let lowest = (deep / (0.5 * dx)).floor() as i64 - 1;
+            let highest = ((bed.top() + dx) / (0.5 * dx)).ceil() as i64;
+            for j in lowest..=highest {
+                let y = j as Real * 0.5 * dx;
+                for i in 0..2 * nx as i64 {
+                    if (i + j).rem_euclid(2) != 0 {
+                        continue;
+                    }
+                    let x = i as Real * 0.5 * dx;
+                    let d = bed.signed_distance(x, y);
+                    if d <= shallow + 1e-9 * dx && d > deep + 1e-9 * dx {
+                        p.push(x, y, 0.0, 0.0, hydro(*depth, y).max(rho0), wall_mass, ParticleKind::Wall);
+                    }
+                }
+            }
+            // fluid: the flat flume's rows, less the cells within Δx/2 of the solid
+            for j in 0..ny {
+                let y = (j as Real + 0.5) * dy;
+                let rho = hydro(*depth, y);
+                for i in 0..nx {
+                    let x = (i as Real + 0.5) * dx;
+                    if bed.signed_distance(x, y) >= 0.5 * dx - 1e-9 * dx {
+                        p.push(x, y, initial.at(y), 0.0, rho, rho * dx * dy, ParticleKind::Fluid);
+                    }
+                }
+            }
+            Ok(Layout { particles: p, periodic_length: Some(l), surface: *depth, row_spacing: dy, wall_planes: None })
         }
         GeometrySpec::Channel { length, height } => {
             let nx = cells("domain.length", *length, dx)?;
@@ -280,6 +394,58 @@ pub fn build(
 mod tests {
     use super::*;
     use crate::config::EosKind;
+
+    #[test]
+    fn the_sphere_bed_lays_walls_in_the_spheres_and_fluid_clear_of_them() {
+        let eos = Eos::new(EosKind::Tait, 1000.0, 15.0, 7.0);
+        let (dx, d, top, depth) = (0.0015, 0.025, 0.01, 0.046);
+        for staggered in [false, true] {
+            let spec = GeometrySpec::SphereBed { length: 0.2, depth, diameter: d, top, staggered };
+            let l = build(&spec, dx, 6, 0.25, &eos, 9.81, &InitialVelocity::Rest).unwrap();
+            let period = l.periodic_length.unwrap();
+            let bed = SphereSection::new(period, d, top, staggered).unwrap();
+            assert_eq!(bed.count, 8);
+            // the section's top: D/2 above the centres (centreline), √3/4 D (staggered)
+            let expect = if staggered { top - 0.5 * d + 0.75f64.sqrt() * 0.5 * d } else { top };
+            assert!((bed.top() - expect).abs() < 1e-12, "{} against {expect}", bed.top());
+            let p = &l.particles;
+            let (mut walls, mut fluid, mut highest) = (0, 0, Real::NEG_INFINITY);
+            for i in 0..p.len() {
+                let sd = bed.signed_distance(p.x[i], p.y[i]);
+                if p.kind[i] == ParticleKind::Wall {
+                    walls += 1;
+                    highest = highest.max(p.y[i]);
+                    // from 0.25 Δx (the offset) to 3.25 Δx (6 layers Δx/2 apart) inside the solid
+                    assert!(sd <= -0.25 * dx + 1e-12 && sd > -3.25 * dx - 1e-12, "wall at ({}, {}) is {sd} from the surface", p.x[i], p.y[i]);
+                    assert_eq!(p.mass[i], 0.5 * 1000.0 * dx * dx);
+                    // on the half-spacing checkerboard of the flat bed's staggered layers
+                    let (a, b) = ((p.x[i] / (0.5 * dx)).round() as i64, (p.y[i] / (0.5 * dx)).round() as i64);
+                    assert_eq!((a + b).rem_euclid(2), 0);
+                } else {
+                    fluid += 1;
+                    assert!(sd >= 0.5 * dx - 1e-12, "fluid at ({}, {}) is {sd} from the surface", p.x[i], p.y[i]);
+                    assert!(p.y[i] < depth);
+                }
+            }
+            // the highest wall particle lies within Δx of the section's top, below it
+            assert!(highest <= bed.top() - 0.25 * dx + 1e-12 && highest > bed.top() - 1.25 * dx, "highest wall {highest}, top {}", bed.top());
+            // every fluid cell of the flat flume at least Δx/2 clear of the solid is laid out
+            let (nx, ny) = ((0.2 / dx).round() as usize, (depth / dx).round() as usize);
+            let dy = depth / ny as Real;
+            let clear = (0..nx).flat_map(|i| (0..ny).map(move |j| ((i as Real + 0.5) * dx, (j as Real + 0.5) * dy))).filter(|&(x, y)| bed.signed_distance(x, y) >= 0.5 * dx - 1e-9 * dx).count();
+            assert_eq!(fluid, clear);
+            // a solid area of about the section's: walls × Δx²/2 fills the layers' depth
+            assert!(walls > 8 * 20 && fluid > nx * (ny - (top / dx).ceil() as usize));
+        }
+        assert!(SphereSection::new(0.2, 0.03, 0.01, false).is_err(), "0.2 m is not a whole number of 30 mm spheres");
+        // the mean surface of touching circles whose centres sit on the flume bed: πr/4
+        let half = SphereSection::new(0.1, 0.025, 0.0125, false).unwrap();
+        assert!((half.mean_surface() - std::f64::consts::PI * 0.0125 / 4.0).abs() < 1e-7, "{}", half.mean_surface());
+        // condition 1's bed: between the flume bed and the tops, about 0.73 h_d
+        let c1 = SphereSection::new(0.1995, 0.025, 0.01, false).unwrap().mean_surface();
+        assert!(c1 > 0.7 * 0.01 && c1 < 0.76 * 0.01, "{c1}");
+        assert!(SphereSection::new(0.2, 0.025, 0.03, false).is_err(), "tops above the sphere diameter");
+    }
 
     #[test]
     fn flume_counts_and_mass() {

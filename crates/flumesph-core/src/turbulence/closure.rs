@@ -112,7 +112,7 @@ impl Closure {
                     DepthSource::Initial => ml.total_depth,
                     DepthSource::Column => depths.at(x, ml.total_depth),
                 };
-                mixing_length::nu_t(y, depth, ml.kappa, ml.lambda, s)
+                mixing_length::nu_t(y - ml.origin, depth - ml.origin, ml.kappa, ml.lambda, s)
             }
             TurbulenceKind::None => 0.0,
         };
