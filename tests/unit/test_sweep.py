@@ -154,13 +154,19 @@ def test_a_local_cluster_of_two_runs_four_cases_and_records_a_failing_one(tmp_pa
     assert (df2["steps"].iloc[:3] == df["steps"].iloc[:3]).all()
 
 
-def test_a_killed_sweep_resumes_its_runs_from_their_checkpoints(tmp_path):
+def start_two_runs(tmp_path, **popen):
+    """A sweep of two 1-s tiny runs on 2 workers, checkpointing every 0.3 s of wall time, once
+    both have a checkpoint: (process, sweep file, DIR, run names)."""
     path = sweep_file(tmp_path, '[grid]\n"bed.drag_coefficient" = [0.7, 0.9]\n', t_end=1.0, checkpoint=0.3)
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "flumesph", "sweep", str(path), "--workers", "2", "--out", str(out), "--no-progress", "--no-report"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    proc = subprocess.Popen([sys.executable, "-m", "flumesph", "sweep", str(path), "--workers", "2", "--out", str(out), "--no-progress", "--no-report"], **popen)
     names = ["bed.drag_coefficient=0.7", "bed.drag_coefficient=0.9"]
     wait_for_checkpoints(out, names)
+    return proc, path, out, names
+
+
+def test_a_killed_sweep_resumes_its_runs_from_their_checkpoints(tmp_path):
+    proc, path, out, names = start_two_runs(tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     os.killpg(proc.pid, signal.SIGKILL)  # the client, its cluster and the workers at once
     proc.wait()
     assert not (out / names[0] / "summary.json").exists() or json.loads((out / names[0] / "summary.json").read_text())["status"] != "completed"
@@ -174,12 +180,7 @@ def test_a_killed_sweep_resumes_its_runs_from_their_checkpoints(tmp_path):
 def test_a_killed_worker_costs_its_run_only_the_steps_since_its_checkpoint(tmp_path):
     import psutil
 
-    path = sweep_file(tmp_path, '[grid]\n"bed.drag_coefficient" = [0.7, 0.9]\n', t_end=1.0, checkpoint=0.3)
-    out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "flumesph", "sweep", str(path), "--workers", "2", "--out", str(out), "--no-progress", "--no-report"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    names = ["bed.drag_coefficient=0.7", "bed.drag_coefficient=0.9"]
-    wait_for_checkpoints(out, names)
+    proc, _, out, _ = start_two_runs(tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     workers = [c for c in psutil.Process(proc.pid).children() if "spawn_main" in " ".join(c.cmdline())]
     assert len(workers) == 2
     workers[0].kill()  # the scheduler gives its run to a worker again, which resumes it
