@@ -91,7 +91,7 @@ SPHERE_DIAMETER = 0.025  # m
 # the 1D column model (same closure and drag as the SPH) gives U 10-28 % above Table 1 in
 # every condition; the laboratory flume's width, 0.46 m, gives −5.9 … +8.4 % (exact depths).
 # 0.43 m is the value that makes the worst of the eight column errors least: −7.1 … +7.1 %
-# (conditions 4 and 6), against a floor of 5.96 % that Table 1 itself sets (conditions 4 and
+# (conditions 4 and 6), against a floor of 5.78 % that Table 1 itself sets (conditions 4 and
 # 5 differ in slope alone, so any such model has U₅/U₄ = √1.5). docs/validation.md.
 UNIT_WIDTH = 0.43  # m
 DATUM_BELOW_TOP = 0.004  # m: the measurement datum y₀ is 4 mm below the sphere tops

@@ -14,7 +14,7 @@ from . import analysis as an
 from .case import Case
 from .column import solve_case
 
-VELOCITY_TARGET_PCT = 7.0  # U against Table 1 (the data's own floor is 5.96 %: docs/validation.md, "The drag constant")
+VELOCITY_TARGET_PCT = 7.0  # U against Table 1 (the data's own floor is 5.78 %: docs/validation.md, "The drag constant")
 COLUMN_TARGET_PCT = 3.0  # the SPH's U against its 1D column model
 DEPTH_TARGET_PCT = 5.0
 
