@@ -117,6 +117,19 @@ def fig08(run, plt, path):
     return _save(fig, path)
 
 
+def _draw_bed(ax, case) -> None:
+    """The resolved bed's circles (bed.model = "resolved") on an x-y figure in mm."""
+    if case["bed.model"] != "resolved":
+        return
+    L, D, hd = case["domain.length"], case["bed.sphere_diameter"], case["bed.roughness_height"]
+    n = max(1, round(L / D))
+    r = 0.5 * D if case["bed.section"] == "centreline" else math.sqrt(0.25 * D * D - (0.25 * D) ** 2)
+    t = np.linspace(0.0, 2 * math.pi, 120)
+    for k in range(n):
+        ax.fill(1e3 * ((k + 0.5) * L / n + r * np.cos(t)), 1e3 * (hd - 0.5 * D + r * np.sin(t)), color="0.55", lw=0)
+    ax.set_ylim(bottom=0.0)
+
+
 def fig09(run, plt, path):
     st = run.nc("stats.nc")
     snap = run.last_snapshot()
@@ -127,11 +140,13 @@ def fig09(run, plt, path):
         cs = axes[0].contourf(st.x * 1e3, st.y * 1e3, st.u, levels=20)
         fig.colorbar(cs, ax=axes[0], label="mean u (m/s)")
         axes[0].set(ylabel="y (mm)", title="Fig. 9: time-mean u")
+        _draw_bed(axes[0], run.case)
     if snap is not None:
         fl = snap["is_wall"] == 0
         sc = axes[1].scatter(snap["points"][fl, 0] * 1e3, snap["points"][fl, 1] * 1e3, c=snap["p"][fl], s=2, cmap="viridis")
         fig.colorbar(sc, ax=axes[1], label="p (Pa)")
         axes[1].set(xlabel="x (mm)", ylabel="y (mm)", title=f"instantaneous pressure, t = {snap['time']:.2f} s")
+        _draw_bed(axes[1], run.case)
     return _save(fig, path)
 
 
@@ -162,6 +177,7 @@ def fig11(run, plt, path):
     cs = ax.contourf(st.x * 1e3, st.y * 1e3, st.tau, levels=20, cmap="magma")
     fig.colorbar(cs, ax=ax, label="mean τ (Pa)")
     ax.set(xlabel="x (mm)", ylabel="y (mm)", title="Fig. 11: time-mean shear stress")
+    _draw_bed(ax, run.case)
     return _save(fig, path)
 
 

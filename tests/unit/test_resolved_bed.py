@@ -46,3 +46,12 @@ def test_still_water_over_the_spheres_stays_hydrostatic(section):
     # measured at 0.5 s: bias +0.6 %, scatter 0.6 % of ρ₀gH (flat DBC bed: −0.2 %, 1.3 %)
     assert abs(d.mean()) < 0.02 and d.std() < 0.02, (d.mean(), d.std())
     assert np.hypot(p["u"][f], p["v"][f]).max() < 0.05
+
+
+def test_a_resolved_bed_run_writes_its_report_with_the_spheres_drawn(tmp_path):
+    from flumesph.report import write_report
+
+    case = still("centreline", **{"domain.slope": 0.004, "initial.velocity": 0.2, "time.t_end": 0.04, "statistics.start": 0.0, "statistics.interval": 0.01})
+    Simulation(case, out=tmp_path / "r").run()
+    page = write_report(tmp_path / "r").read_text()
+    assert "fig09_contours.png" in page and "fig11_shear_contours.png" in page
