@@ -22,11 +22,13 @@ BYTES_PER_PARTICLE = 1100.0
 # particle at 1.5·10⁵ particles on two threads against one).
 FIXED_BYTES = 100e6
 BYTES_PER_EXTRA_THREAD = 160e6
-# Throughput used for the wall-time estimate: the validated numerics in f64 on one thread
-# of the AMD EPYC VM (condition 1 at 1.5 mm: 1.13·10⁶ particle-steps/s); a second
-# thread adds 0.8 of that (bench: 2.41·10⁶ on two).
-PARTICLE_STEPS_PER_S = 1.1e6
-SECOND_THREAD_GAIN = 0.8
+# Throughput used for the wall-time estimate, by integrator (one force evaluation per Verlet
+# step, two per predictor-corrector step): `flumesph bench --case condition-1` on one thread
+# of the AMD EPYC VM in f64, validated (Verlet) 2.48·10⁶ and sphysics (predictor-corrector)
+# 1.55·10⁶ particle-steps/s; a second thread adds 0.68 and 0.87 of that (4.16·10⁶ and
+# 2.90·10⁶ on two; docs/performance.md).
+PARTICLE_STEPS_PER_S = {"verlet": 2.5e6, "predictor-corrector": 1.5e6}
+SECOND_THREAD_GAIN = {"verlet": 0.68, "predictor-corrector": 0.87}
 DAY_S = 86400.0
 
 
@@ -38,7 +40,7 @@ class Estimate:
     steps: int
     memory_bytes: float
     threads: int
-    wall_s: float  # at PARTICLE_STEPS_PER_S
+    wall_s: float  # at PARTICLE_STEPS_PER_S of its integrator
 
     @property
     def particles(self) -> int:
@@ -76,7 +78,8 @@ def estimate(case: Case) -> Estimate:
         dt = min(dt, 0.125 * h * h / nu)
     steps = math.ceil(end_time(case) / dt)
     threads = case["numerics.threads"] or (os.cpu_count() or 1)
-    rate = PARTICLE_STEPS_PER_S * (1.0 + SECOND_THREAD_GAIN * (threads - 1))
+    integrator = case["numerics.integrator"]
+    rate = PARTICLE_STEPS_PER_S[integrator] * (1.0 + SECOND_THREAD_GAIN[integrator] * (threads - 1))
     n = n_fluid + n_wall
     memory = FIXED_BYTES + BYTES_PER_EXTRA_THREAD * (threads - 1) + BYTES_PER_PARTICLE * n
     return Estimate(n_fluid, n_wall, dt, steps, memory, threads, n * steps / rate)
@@ -144,5 +147,5 @@ def long_run_warning(case: Case, est: Estimate, from_time: float = 0.0) -> str |
         return None
     return (
         f"{case.name} will take about {wall / DAY_S:.3g} days: {est.particles:.3g} particles × {steps:.3g} steps "
-        f"at about {PARTICLE_STEPS_PER_S:.2g} particle-steps/s per thread on {est.threads} thread(s)"
+        f"at about {PARTICLE_STEPS_PER_S[case['numerics.integrator']]:.2g} particle-steps/s per thread on {est.threads} thread(s)"
     )
