@@ -2,7 +2,7 @@
 
     flumesph presets
     flumesph run CASE [--out DIR] [--set KEY=VALUE ...] [--resume] [--force]
-    flumesph report DIR [--measured FILE.csv]
+    flumesph report DIR [--measured FILE.csv] [--compare OTHER_DIR]
     flumesph validate [--quick]
     flumesph bench [--case CASE] [--steps N]
     flumesph column CASE [--set KEY=VALUE ...] [--points N]
@@ -77,6 +77,7 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--no-report", action="store_true", help="do not write DIR/report at the end")
     rep = sub.add_parser("report", help="write DIR/report/index.html")
     rep.add_argument("dir")
+    rep.add_argument("--compare", metavar="OTHER_DIR", help="another run directory to draw beside this run (U(t), u and tau profiles) and to measure it against (U, profile RMS), e.g. the drag model's run of a resolved-bed condition")
     rep.add_argument("--measured", metavar="FILE.csv", help="a measured profile to set the run (or each run of a sweep) against: columns y_m (above the datum), u_ms, and optionally tau_pa, u_rms_ms, v_rms_ms")
     v = sub.add_parser("validate", help="run the validation set and print the table")
     v.add_argument("--quick", action="store_true", help="Δx = 3 mm from the column profile, 1 s per condition (about 10 min here)")
@@ -258,7 +259,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
         print(write_sweep_report(args.dir, measured=args.measured))
         return 0
-    print(write_report(args.dir, measured=args.measured))
+    print(write_report(args.dir, measured=args.measured, compare=args.compare))
     return 0
 
 

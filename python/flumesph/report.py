@@ -75,6 +75,10 @@ def fig07(run, plt, path):
         return None
     fig, ax = plt.subplots(figsize=(7, 3.5))
     ax.plot(ts["time_s"], ts["depth_averaged_velocity_ms"], label="SPH, depth-averaged")
+    other = getattr(run, "other", None)
+    if other is not None and other.csv("timeseries.csv") is not None:
+        ots = other.csv("timeseries.csv")
+        ax.plot(ots["time_s"], ots["depth_averaged_velocity_ms"], color="0.4", lw=0.9, label=f"compared: {other.dir.name}")
     s = run.summary
     if s.get("statistics_start_s") is not None:
         ax.axvspan(s["statistics_start_s"], s["t_end_s"], color="0.9", label="statistics window")
@@ -103,6 +107,10 @@ def fig08(run, plt, path):
     y0 = c.datum
     fig, ax = plt.subplots(figsize=(4.5, 5))
     ax.plot(prof["u_ms"], (prof["y_m"] - y0) * 1e3, "o", ms=3, label="SPH, time-averaged")
+    other = getattr(run, "other", None)
+    if other is not None and other.csv("profiles.csv") is not None:
+        op = other.csv("profiles.csv")
+        ax.plot(op["u_ms"], (op["y_m"] - other.case.datum) * 1e3, "x", ms=3, color="0.4", label=f"compared: {other.dir.name}")
     if "column_u_ms" in prof:
         ax.plot(prof["column_u_ms"], (prof["y_m"] - y0) * 1e3, "-", label="1D column model")
     ks = c["reference.hydraulic_roughness"]
@@ -162,6 +170,10 @@ def fig10(run, plt, path):
         return None
     fig, ax = plt.subplots(figsize=(4.5, 5))
     ax.plot(prof["tau_pa"] / tau_b, prof["y_m"] / H, "o", ms=3, label="SPH, laminar + SPS, time-averaged")
+    other = getattr(run, "other", None)
+    if other is not None and other.csv("profiles.csv") is not None:
+        op = other.csv("profiles.csv")
+        ax.plot(op["tau_pa"] / tau_b, op["y_m"] / H, "x", ms=3, color="0.4", label=f"compared: {other.dir.name}")
     y = np.linspace(hd, H, 20)
     ax.plot(an.linear_shear_stress(y, tau_b, H, hd) / tau_b, y / H, "-", label="τ_b (H − y)/(H − h_d)")
     ax.set(xlabel="τ / τ_b", ylabel="y / H", title=f"Fig. 10: shear stress (τ_b = {tau_b:.2f} Pa)")
@@ -379,10 +391,22 @@ def html_page(title: str, body: str, width: int = 1100, image_width: int = 520) 
 """
 
 
-def write_report(directory: str | Path, measured: str | Path | None = None) -> Path:
+def write_report(directory: str | Path, measured: str | Path | None = None, compare: str | Path | None = None) -> Path:
     """DIR/report/index.html; with `measured` (a CSV, measured.py) the run's profile is
-    drawn against it and its MSEP against it reported (also in report/measured.json)."""
+    drawn against it and its MSEP against it reported (also in report/measured.json); with
+    `compare` (another run directory, e.g. the drag model's run of the same condition) that
+    run's U(t), u and τ profiles are drawn beside this one's, and their agreement (U, u and τ
+    profile RMS, validation.run_agreement) reported (also in report/compare.json)."""
     run = Run(Path(directory))
+    agreement = None
+    if compare is not None:
+        from .validation import run_agreement
+
+        run.other = Run(Path(compare))
+        try:
+            agreement = run_agreement(run.other.dir, run.dir)
+        except ValueError:
+            agreement = None
     against = None
     if measured is not None:
         from . import measured as ms
@@ -415,6 +439,12 @@ def write_report(directory: str | Path, measured: str | Path | None = None) -> P
         err = f"{100 * (v / ref - 1):+.1f} %" if v is not None and ref else ""
         fmt = lambda z: "–" if z is None else (f"{z:.4g}" if isinstance(z, float) else str(z))  # noqa: E731
         rows.append(f"<tr><td>{html.escape(label)}</td><td>{unit}</td><td>{fmt(v)}</td><td>{fmt(ref)}</td><td>{err}</td></tr>")
+    if agreement is not None:
+        write_atomic(out / "compare.json", json.dumps({"compared": str(compare), **agreement}, indent=1))
+        name = html.escape(Path(compare).name)
+        rows.append(f"<tr><td>U against {name}</td><td>%</td><td>{agreement['u_mean_diff_pct']:+.3g}</td><td></td><td></td></tr>")
+        rows.append(f"<tr><td>u profile against {name}, RMS of U</td><td>%</td><td>{agreement['u_profile_rms_pct']:.3g}</td><td></td><td></td></tr>")
+        rows.append(f"<tr><td>τ profile against {name}, RMS of τ_b</td><td>%</td><td>{agreement['tau_profile_rms_pct']:.3g}</td><td></td><td></td></tr>")
     if against is not None:
         n = against[3]
         rows.append(f"<tr><td>MSEP against the measured profile {html.escape(Path(measured).name)} ({n['points']} heights; {n['outside']} outside the run's profile)</td><td>%</td><td>{n['msep_pct']:.4g}</td><td></td><td></td></tr>")

@@ -63,3 +63,21 @@ def test_a_malformed_measured_file_gets_a_clear_error(run_dir, tmp_path, text, m
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and re.search(message, lines[0]), r.stderr
+
+
+def test_report_compare_draws_and_measures_another_run(run_dir, tmp_path):
+    from flumesph.validation import run_agreement
+
+    other = tmp_path / "c1-slower"
+    r = cli("run", "condition-1", "--out", str(other), "--no-progress", *SETS, "--set", "bed.drag_coefficient=1.2")
+    assert r.returncode == 0, r.stderr
+    r = cli("report", str(run_dir), "--compare", str(other))
+    assert r.returncode == 0, r.stderr
+    got = json.loads((run_dir / "report" / "compare.json").read_text())
+    want = run_agreement(other, run_dir)
+    assert {k: got[k] for k in want} == want and got["u_mean_diff_pct"] != 0.0
+    assert "u profile against c1-slower" in (run_dir / "report" / "index.html").read_text()
+    # against itself: no difference
+    cli("report", str(run_dir), "--compare", str(run_dir))
+    same = json.loads((run_dir / "report" / "compare.json").read_text())
+    assert (same["u_mean_diff_pct"], same["u_profile_rms_pct"], same["tau_profile_rms_pct"]) == (0.0, 0.0, 0.0)
