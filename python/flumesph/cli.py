@@ -257,6 +257,8 @@ def _cmd_report(args: argparse.Namespace) -> int:
     if is_sweep_directory(args.dir):
         from .sweep_report import write_sweep_report
 
+        if args.compare:
+            raise CaseError(f"--compare is for a run directory; {args.dir} is a sweep (its report overlays its own runs)")
         print(write_sweep_report(args.dir, measured=args.measured))
         return 0
     print(write_report(args.dir, measured=args.measured, compare=args.compare))
