@@ -47,9 +47,11 @@ keep() {  # copy what the table needs and what a later `start` resumes from
     local to=$KEEP/$(basename "$dir")
     rm -rf "$to" && mkdir -p "$to"
     cp "$dir"/{case.toml,summary.json,timeseries.csv,profiles.csv,stats.nc,surface.nc} "$to/" 2>/dev/null
-    if ! finished "$dir"; then
+    local newest
+    newest=$(ls "$dir"/checkpoint/checkpoint_*.npz 2>/dev/null | tail -1)
+    if ! finished "$dir" && [ -n "$newest" ]; then
       mkdir -p "$to/checkpoint"
-      cp "$(ls "$dir"/checkpoint/checkpoint_*.npz | tail -1)" "$to/checkpoint/"
+      cp "$newest" "$to/checkpoint/"
     fi
   done
 }
