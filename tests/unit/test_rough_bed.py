@@ -69,6 +69,7 @@ def test_the_sphysics_scheme_resolves_to_the_presets_before_the_scheme_existed()
         assert new["numerics"].pop("scheme") == "sphysics"
         # fields added since hold their defaults, which change nothing of the run
         assert new["statistics"].pop("drift_tolerance") == 0.005
+        assert (new["bed"].pop("model"), new["bed"].pop("section")) == ("drag", "centreline")
         # the one change made since on purpose: the global drag constant b, 0.46 → 0.43 m
         # (presets.UNIT_WIDTH), the same under both schemes
         if name.startswith("condition-"):
