@@ -39,11 +39,6 @@ from .case import Case, _flatten, decode_case_bytes
 from .errors import CaseError, InstabilityError, OutputError
 
 TOP_KEYS = ("base", "name", "description", "set", "grid", "runs")
-# the summary numbers of a row, with their 95 % half-widths where the run has one
-CI_OF = {
-    "depth_averaged_velocity_ms": "depth_averaged_velocity_ci95_ms",
-    "water_depth_mm": "water_depth_ci95_mm",
-}
 UNITS = (("_pct_per_s", "%/s"), ("_ms", "m/s"), ("_mm", "mm"), ("_pct", "%"), ("_pa", "Pa"), ("_s", "s"), ("_m", "m"), ("_m2s", "m^2/s"))
 
 
@@ -282,9 +277,9 @@ def table(sweep: Sweep, records: Mapping[str, Mapping[str, Any]]):
     for run in sweep.runs:
         rec = records.get(run.name, {})
         row: dict[str, Any] = {"run": run.name, "status": rec.get("status", "queued"), "error": rec.get("error"), "resumed": bool(rec.get("resumed", False)), "skipped": bool(rec.get("skipped", False))}
-        for k in sweep.parameters:
-            row[k] = _base_label(str(run.swept.get(k, run.base))) if k == "base" else run.swept.get(k, run.case()[k])
         case = run.case()
+        for k in sweep.parameters:
+            row[k] = _base_label(str(run.swept.get(k, run.base))) if k == "base" else run.swept.get(k, case[k])
         if case.sphere_bed and case["bed.drag"]:
             try:
                 row["column_velocity_ms"] = solve_case(case).depth_averaged_velocity_ms
