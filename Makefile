@@ -31,7 +31,7 @@ test-rust:
 	cargo test --release -p flumesph-core
 
 test-python: build
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto
 
 # Long validation runs (opt-in); the report check needs Debian's chromium.
 browser:

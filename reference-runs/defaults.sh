@@ -26,9 +26,15 @@ QUEUE_B=(3 6 4 7 8-60s)
 one() {  # one N | one N-60s: condition N to its end, or to 60 s of flow (resuming where a checkpoint exists)
   local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=1)
   [[ $1 == *-60s ]] && sets+=(--set time.t_end=60)
-  finished "$dir" || finished "$KEEP/$name" && return 0
+  done_() { finished "$1" && { [[ $name != *-60s ]] || grep -Eq '"t_end_s": (59\.9|[6-9][0-9])' "$1/summary.json"; }; }
+  done_ "$dir" || done_ "$KEEP/$name" && return 0
   if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/$name/checkpoint" ]; then
     mkdir -p "$dir" && cp -r "$KEEP/$name/." "$dir/"
+  fi
+  # A 60-s run extends the finished default run where its final checkpoint is at hand: the
+  # window starts at T either way (statistics.start = min(T, t_end/2)), so it is the same run.
+  if [[ $1 == *-60s ]] && [ ! -d "$dir/checkpoint" ] && [ -d "$RUNS/condition-$n/checkpoint" ] && finished "$RUNS/condition-$n"; then
+    mkdir -p "$dir" && cp -r "$RUNS/condition-$n/." "$dir/" && rm -rf "$dir/snapshots"
   fi
   local t0=$(date +%s)
   if [ -d "$dir/checkpoint" ]; then

@@ -9,7 +9,7 @@ use crate::Real;
 /// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic (the
 /// generic `lane_geometry`/`lane_terms`, as the mixed loop) so the compiler emits vector
 /// instructions (one ymm register per field). Tested against the O(N²) reference kept in
-/// the test code (tests/pair_reference), the mixed loop against this one.
+/// the test code (tests/integration/pair_reference), the mixed loop against this one.
 const LANES: usize = 4;
 
 // `columns4` reads fields by position: the blocks are 4 lanes, and NeighbourData keeps

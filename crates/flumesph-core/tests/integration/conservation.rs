@@ -5,8 +5,7 @@ use flumesph_core::config::{FilterKind, KernelKind, ViscosityKind};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
 
-mod common;
-use common::*;
+use crate::common::*;
 
 #[test]
 fn uniform_pressure_lattice_has_zero_net_force() {

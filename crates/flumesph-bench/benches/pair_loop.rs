@@ -1,7 +1,7 @@
 //! Criterion benches of the stages of a step on the paper's channel (preset `flume`:
 //! 4389 particles, Δx = 1.5 mm, Smagorinsky SPS, MLS every 30 steps), one thread:
 //! the neighbour search, one force evaluation in each precision, and one full step.
-//! `cargo bench -p flumesph-core --bench pair_loop`; results in docs/performance.md.
+//! `cargo bench -p flumesph-bench --bench pair_loop`; results in docs/performance.md.
 use criterion::{criterion_group, criterion_main, Criterion};
 use flumesph_core::config::Precision;
 use flumesph_core::forces::{self, PairParams};

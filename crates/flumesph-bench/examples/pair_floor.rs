@@ -12,7 +12,7 @@
 //! neighbour at a time, the kernel's branches as they are), so they are what a compiler makes
 //! of the stripped physics, not a bound: a hand-vectorised stripped loop would be faster.
 //!
-//! `cargo run --release -p flumesph-core --example pair_floor -- THREADS EVALS`
+//! `cargo run --release -p flumesph-bench --example pair_floor -- THREADS EVALS`
 use flumesph_core::config::BoundaryKind;
 use flumesph_core::kernel::Kernel;
 use flumesph_core::neighbours::{NeighbourList, Periodic, CHUNK};

@@ -5,14 +5,13 @@ use flumesph_core::forces::{self, PairParams};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{ParticleKind, Real, Solver, SolverConfig};
 
-mod common;
-use common::*;
-mod pair_reference;
+use crate::common::*;
+use crate::pair_reference;
 
 #[test]
 fn neighbour_list_matches_all_pairs_reference() {
     // The solver's pair loop (blocked, over the Verlet list) against the O(N²) reference
-    // kept in the test code (tests/pair_reference), on random patches: both kernels, a
+    // kept in the test code (tests/integration/pair_reference), on random patches: both kernels, a
     // closed patch and a periodic strip whose pairs wrap, and four sets of terms. The same
     // sums in another order: agree to 1e-12 of each value (+ 1e-12 absolute).
     let dx = 1.0e-3;

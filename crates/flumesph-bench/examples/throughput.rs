@@ -1,4 +1,4 @@
-//! Quick throughput check of the paper's channel: `cargo run --release --example throughput -- THREADS STEPS [f64|mixed] [dbc|mdbc] [adaptive|fixed]`
+//! Quick throughput check of the paper's channel: `cargo run --release -p flumesph-bench --example throughput -- THREADS STEPS [f64|mixed] [dbc|mdbc] [adaptive|fixed]`
 //! (dbc: the paper's 2 wall layers; mdbc: the modified DBC on 6, as the condition presets;
 //! fixed: no single-thread trials (threads.rs), so that short A/B runs time one pool only).
 #[path = "common/channel.rs"]

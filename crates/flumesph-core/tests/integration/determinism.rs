@@ -4,8 +4,7 @@ use flumesph_core::config::{FilterKind, IntegratorKind, KernelKind, ViscosityKin
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{Particles, Real, Solver};
 
-mod common;
-use common::*;
+use crate::common::*;
 
 fn run_with_threads(threads: usize) -> Particles {
     let dx = 1.0e-3;

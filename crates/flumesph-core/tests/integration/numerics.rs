@@ -5,9 +5,8 @@ use flumesph_core::forces::{self, PairParams};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
 
-mod common;
-use common::*;
-mod pair_reference;
+use crate::common::*;
+use crate::pair_reference;
 
 /// rms over particles of one rate field.
 fn rms(v: impl Iterator<Item = Real>) -> Real {
