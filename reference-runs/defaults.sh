@@ -2,7 +2,12 @@
 # The 8 laboratory conditions with the defaults (`flumesph run condition-N`, no --set), the
 # table of docs/validation.md "The 8 conditions with the defaults". Two queues of one thread
 # each (same bits as any thread count), so the two cores hold both; then conditions 1 and 8
-# run on to 60 s of flow, for the protocol check of examples/compare_runs.py.
+# run on to 60 s of flow, for the protocol check of examples/compare_runs.py, and conditions
+# 1, 2, 5, 8 run over the resolved bed (issue 28; docs/validation.md, "The resolved bed"):
+#   N        condition-N as it comes
+#   N-60s    the same to 60 s of flow
+#   N-resolved      bed.model = resolved, 20 s, statistics from 10 s (it relaxes in ~14 s at 3 mm)
+#   N-resolved-1mm  the same at Δx = 1 mm
 #   reference-runs/defaults.sh start    start (or continue) both queues in the background
 #   reference-runs/defaults.sh stop     SIGTERM the runs (each writes a checkpoint) and copy
 #                                       each run's small outputs and newest checkpoint into
@@ -20,12 +25,14 @@ FROZEN=runs/defaults/frozen
 FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
-QUEUE_A=(1 2 5 8 1-60s)
-QUEUE_B=(3 6 4 7 8-60s)
+QUEUE_A=(1 2 5 8 1-60s 2-resolved 8-resolved)
+QUEUE_B=(3 6 4 7 1-resolved 8-60s 5-resolved 1-resolved-1mm)
 
-one() {  # one N | one N-60s: condition N to its end, or to 60 s of flow (resuming where a checkpoint exists)
+one() {  # one NAME: a run of the list above to its end (resuming where a checkpoint exists)
   local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=1)
   [[ $1 == *-60s ]] && sets+=(--set time.t_end=60)
+  [[ $1 == *-resolved* ]] && sets+=(--set bed.model=resolved --set time.t_end=20 --set statistics.start=10)
+  [[ $1 == *-1mm ]] && sets+=(--set numerics.dx=0.001)
   done_() { finished "$1" && { [[ $name != *-60s ]] || grep -Eq '"t_end_s": (59\.9|[6-9][0-9])' "$1/summary.json"; }; }
   done_ "$dir" || done_ "$KEEP/$name" && return 0
   if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/$name/checkpoint" ]; then
