@@ -133,6 +133,17 @@ def nezu_nakagawa(y: np.ndarray, depth: float) -> tuple[np.ndarray, np.ndarray]:
     return NEZU_NAKAGAWA_U * e, NEZU_NAKAGAWA_V * e
 
 
+def outer_intensity_ratio(y: np.ndarray, rms: np.ndarray, u_star: float, depth: float, component: str = "u", band: tuple[float, float] = (0.2, 0.8)) -> float:
+    """Mean over band[0] < y/H < band[1] of rms/u* divided by Nezu & Nakagawa's value there
+    (component "u" or "v"); 1 is agreement. NaN without finite values in the band."""
+    y, rms = np.asarray(y, dtype=float), np.asarray(rms, dtype=float)
+    nu, nv = nezu_nakagawa(y, depth)
+    sel = (y / depth > band[0]) & (y / depth < band[1]) & np.isfinite(rms)
+    if u_star <= 0 or not sel.any():
+        return math.nan
+    return float(np.mean(rms[sel] / u_star / {"u": nu, "v": nv}[component][sel]))
+
+
 def modelled_intensities(tau_sps_pa: np.ndarray, rho: float = 1000.0) -> dict[str, np.ndarray]:
     """The turbulence a closure's shear stress stands for, not in the resolved field: k from
     Bradshaw's structural relation −u'v' = a₁ k (a₁ = 0.3, −u'v' = τ_sps/ρ), split into the

@@ -153,6 +153,63 @@ def defaults_markdown(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+# the bed models side by side (issue 28: drag term against the resolved bed) ------------------
+def bed_model_row(run: str | Path) -> dict[str, Any]:
+    """condition_row and what the bed comparison adds: the bed model, the resolved and
+    modelled intensities against Nezu & Nakagawa over 0.2 < y/H < 0.8 (the mean ratio, 1 is
+    agreement; y and H as Fig. 14), the surface PDF's skewness and kurtosis, and the
+    celerity of the surface patterns with its fit (analysis.celerity_fit, as Fig. 16)."""
+    run = Path(run)
+    row = condition_row(run)
+    case = Case.from_toml(run / "case.toml")
+    s = json.loads((run / "summary.json").read_text())
+    prof = read_profiles(run)
+    h_w = (s.get("water_depth_mm") or 1e3 * (case["domain.depth"] - case.datum)) * 1e-3
+    u_star, H = case.shear_velocity(h_w), h_w + case.datum
+    row["bed"] = case["bed.model"] + (f" ({case['bed.section']})" if case["bed.model"] == "resolved" else "")
+    row["u_star_ms"] = u_star
+    for kind, suffix in (("resolved", ""), ("modelled", "_modelled")):
+        for comp in ("u", "v"):
+            col = f"{comp}_rms{suffix}_ms"
+            row[f"{comp}_rms_{kind}_nn"] = an.outer_intensity_ratio(prof["y_m"], prof[col], u_star, H, comp) if prof is not None and col in prof else None
+    row.update(skewness=None, kurtosis=None, celerity_ms=None, celerity_peak_to_baseline=None, celerity_verdict="no gauge samples")
+    nc = run / "surface.nc"
+    if nc.exists():
+        import xarray as xr
+
+        with xr.open_dataset(nc) as sf:
+            if sf.sizes["time"] >= 10:
+                e, x, t = sf.elevation.values, sf.x.values, sf.time.values
+                st = an.surface_statistics(e)
+                fit = an.celerity_fit(e, x, float(np.median(np.diff(t))), max_separation=0.06)
+                row.update(skewness=st["skewness"], kurtosis=st["kurtosis"], celerity_ms=fit["celerity_ms"],
+                           celerity_peak_to_baseline=fit["peak_to_baseline"], celerity_verdict=fit["verdict"])
+    return row
+
+
+def bed_models_markdown(rows: list[dict[str, Any]]) -> str:
+    """The table of docs/validation.md "The resolved bed": per run, U against Table 1, the log
+    law (MSEP, fitted k_s), the intensities against Nezu & Nakagawa (resolved; modelled), σ
+    and the PDF's shape against Table 2, the surface patterns' celerity against U, wall time."""
+    head = ("| case | bed | Δx mm | window s | wall s | U ± 95 %, m/s | vs Table 1 | drift %/s | MSEP % | k_s fit (T1), mm "
+            "| u_rms / N&N: resolved (modelled) | v_rms / N&N: resolved (modelled) | σ SPH (still), mm | σ Table 2, mm | skew, kurt "
+            "| celerity, m/s (peak/baseline) |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        ci = f" ± {r['sph_u_ci_ms']:.4f}" if r.get("sph_u_ci_ms") is not None else ""
+        cel = (f"{r['celerity_ms']:.3f}" if r["celerity_ms"] is not None else "none") + (
+            f" ({r['celerity_peak_to_baseline']:.1f}×)" if r["celerity_peak_to_baseline"] is not None else "")
+        lines.append(
+            f"| {r['case']} | {r['bed']} | {r['dx_mm']:g} | {r['window_s'][0]:.1f}-{r['window_s'][1]:.1f} | {r['wall_time_s']:.0f} "
+            f"| {_f(r['sph_u_ms'], '.4f')}{ci} | {_f(r['sph_u_error_pct'], '+.1f')} % | {_f(r['u_drift_pct_per_s'], '+.2f')} "
+            f"| {_f(r['msep_pct'], '.1f')} | {_f(r['fitted_ks_mm'], '.1f')} ({r['table1_ks_mm']:.0f}) "
+            f"| {_f(r['u_rms_resolved_nn'], '.3f')} ({_f(r['u_rms_modelled_nn'], '.2f')}) | {_f(r['v_rms_resolved_nn'], '.3f')} ({_f(r['v_rms_modelled_nn'], '.2f')}) "
+            f"| {_f(r['sph_sigma_mm'], '.3f')} ({_f(r['still_sigma_mm'], '.3f')}) | {_f(r['measured_sigma_mm'], '.2f')} "
+            f"| {_f(r['skewness'], '+.2f')}, {_f(r['kurtosis'], '.2f')} | {cel} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 # agreement of two runs of one case (issue 5's whole-job target) ----------------------------------
 def profile_agreement(ref: dict[str, np.ndarray], other: dict[str, np.ndarray], tau_b: float) -> dict[str, float]:
     """How far `other`'s time-averaged profiles lie from `ref`'s, both on the same y bins

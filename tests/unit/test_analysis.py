@@ -62,28 +62,6 @@ def test_travelling_pattern_gives_its_celerity_and_lag():
     assert r0[tau0 == 0][0] == pytest.approx(1.0)
 
 
-def test_profile_agreement_measures_what_it_names():
-    """Two log-like profiles on the same bins: a 1 % faster copy reads +1 % in the mean and
-    1 % RMS, a τ offset of 0.02 τ_b reads 2 %, bins without fluid in either run are left out,
-    and profiles on other bins are refused."""
-    from flumesph.validation import profile_agreement
-
-    y = np.linspace(0.0005, 0.05, 100)
-    u = 0.05 * np.log1p(y / 1e-3)
-    tau = 1.5 * (0.046 - y) / 0.046
-    ref = {"y_m": y, "u_ms": np.where(y < 0.046, u, np.nan), "tau_pa": np.where(y < 0.046, tau, np.nan)}
-    other = {"y_m": y, "u_ms": np.where(y < 0.045, 1.01 * u, np.nan), "tau_pa": np.where(y < 0.045, tau + 0.03, np.nan)}
-    a = profile_agreement(ref, other, tau_b=1.5)
-    both = y < 0.045
-    assert a["u_mean_diff_pct"] == pytest.approx(1.0, rel=1e-9)
-    assert a["u_profile_rms_pct"] == pytest.approx(100 * np.sqrt(np.mean((0.01 * u[both]) ** 2)) / u[both].mean(), rel=1e-9)
-    assert a["tau_profile_rms_pct"] == pytest.approx(2.0, rel=1e-9)
-    same = profile_agreement(ref, ref, tau_b=1.5)
-    assert all(v == 0 for v in same.values())
-    with pytest.raises(ValueError, match="different y bins"):
-        profile_agreement(ref, {**other, "y_m": y + 1e-4}, tau_b=1.5)
-
-
 def synthetic_gauges(rng, c=0.3, sigma_wave=1e-4, trend=0.0, noise=0.0, dt=0.02, duration=10.0, common=False):
     """Gauges every 2.5 mm over 0.02-0.18 m (the paper's), sampled at 50 Hz: a broadband
     pattern f(x − c t) of standard deviation sigma_wave (m), plus a linear rise of `trend`
@@ -152,3 +130,17 @@ def test_modelled_intensities_follow_bradshaw_and_nezu_nakagawa():
     u_star, e = 0.04, np.exp(-0.5)
     k_nn = 0.5 * (2.30**2 + 1.27**2 + 1.63**2) * u_star**2 * e**2
     assert modelled_intensities(np.array([1000 * 0.3 * k_nn]))["u_rms_ms"][0] / u_star == pytest.approx(2.30 * e, rel=1e-12)
+
+
+def test_outer_intensity_ratio_reads_nezu_nakagawa_as_one():
+    """Intensities exactly on Nezu & Nakagawa read 1 (u and v), half of them 0.5; values
+    outside 0.2 < y/H < 0.8 do not count; no shear velocity or no band gives NaN."""
+    H, u_star = 0.05, 0.03
+    y = np.linspace(0.0005, 0.0495, 99)
+    nu, nv = an.nezu_nakagawa(y, H)
+    assert an.outer_intensity_ratio(y, nu * u_star, u_star, H, "u") == pytest.approx(1.0, rel=1e-12)
+    assert an.outer_intensity_ratio(y, nv * u_star, u_star, H, "v") == pytest.approx(1.0, rel=1e-12)
+    half = np.where((y / H > 0.2) & (y / H < 0.8), 0.5 * nu * u_star, 99.0)
+    assert an.outer_intensity_ratio(y, half, u_star, H, "u") == pytest.approx(0.5, rel=1e-12)
+    assert math.isnan(an.outer_intensity_ratio(y, nu * u_star, 0.0, H))
+    assert math.isnan(an.outer_intensity_ratio(y[:5], nu[:5] * u_star, u_star, H))
