@@ -1,8 +1,8 @@
 //! The arithmetic type of the pair loop: f64 (the paper's precision) or f32 (the
 //! `mixed` precision: pair arithmetic in f32, separations from hi/lo f32 pairs of the positions, state,
-//! integration and per-particle sums' results in f64). The mixed loop's pair arithmetic
+//! integration and per-particle sums' results in f64). The pair arithmetic of both loops
 //! (`forces::lane_geometry`, `forces::lane_terms`) and the kernel shapes are generic over
-//! it; the f64 loop keeps its own copy (see `forces`).
+//! it: a scalar, or a vector register whose lanes are neighbours (`x4`, `x8`, `x16`).
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 pub trait Lane:
@@ -86,7 +86,7 @@ lane!(f32);
 /// The `Lane` methods, which differ between the widths, are written out per type.
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
 macro_rules! vector_ops {
-    ($name:ident, $reg:ty, $set1:ident, $add:ident, $sub:ident, $mul:ident, $div:ident) => {
+    ($name:ident, $reg:ty, $scalar:ty, $set1:ident, $add:ident, $sub:ident, $mul:ident, $div:ident) => {
         #[derive(Clone, Copy, Debug)]
         #[repr(transparent)]
         pub struct $name(pub $reg);
@@ -100,7 +100,7 @@ macro_rules! vector_ops {
 
         impl $name {
             #[inline(always)]
-            pub fn splat(x: f32) -> Self {
+            pub fn splat(x: $scalar) -> Self {
                 // SAFETY: the enclosing module's cfg enables the intrinsic's target feature;
                 // it only writes a register.
                 $name(unsafe { $set1(x) })
@@ -147,7 +147,7 @@ pub mod x16 {
     use std::arch::x86_64::*;
     use std::ops::Neg;
 
-    vector_ops!(F32x16, __m512, _mm512_set1_ps, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps, _mm512_div_ps);
+    vector_ops!(F32x16, __m512, f32, _mm512_set1_ps, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps, _mm512_div_ps);
 
     // SAFETY (every `unsafe` below): AVX-512F is enabled at compile time (cfg above), and
     // these intrinsics only read and write registers.
@@ -213,7 +213,7 @@ pub mod x8 {
     use std::arch::x86_64::*;
     use std::ops::Neg;
 
-    vector_ops!(F32x8, __m256, _mm256_set1_ps, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps, _mm256_div_ps);
+    vector_ops!(F32x8, __m256, f32, _mm256_set1_ps, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps, _mm256_div_ps);
 
     // SAFETY (every `unsafe` below): AVX2 and FMA are enabled at compile time (cfg above),
     // and these intrinsics only read and write registers.
@@ -275,6 +275,82 @@ pub mod x8 {
             // SAFETY: __m256 and [f32; 8] have the same size, and any bits are valid f32.
             let a: [f32; 8] = unsafe { std::mem::transmute::<__m256, [f32; 8]>(self.0) };
             a.iter().fold(f32::NEG_INFINITY, |m, &x| m.max(x)) as f64
+        }
+    }
+}
+
+/// Four f64 lanes in one AVX2 register: the f64 loop's `Lane` with AVX2 and FMA
+/// (`forces::f64_loop`), one block of 4 neighbours per "lane" of the generic pair
+/// arithmetic. Lane by lane the same IEEE operations as the scalar f64 (fused multiply-add,
+/// correctly rounded sqrt and division), so the same bits as the portable 4-lane loop.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+pub mod x4 {
+    use super::Lane;
+    use std::arch::x86_64::*;
+    use std::ops::Neg;
+
+    vector_ops!(F64x4, __m256d, f64, _mm256_set1_pd, _mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd, _mm256_div_pd);
+
+    // SAFETY (every `unsafe` below): AVX2 and FMA are enabled at compile time (cfg above),
+    // and these intrinsics only read and write registers.
+    impl F64x4 {
+        #[inline(always)]
+        pub fn from_array(a: [f64; 4]) -> Self {
+            F64x4(unsafe { _mm256_loadu_pd(a.as_ptr()) })
+        }
+        #[inline(always)]
+        pub fn to_array(self) -> [f64; 4] {
+            // SAFETY: __m256d and [f64; 4] have the same size, and any bits are valid f64.
+            unsafe { std::mem::transmute::<__m256d, [f64; 4]>(self.0) }
+        }
+    }
+    impl Neg for F64x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn neg(self) -> Self {
+            F64x4(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
+        }
+    }
+    impl Lane for F64x4 {
+        // SAFETY: all-zero bits are 4 lanes of +0.0.
+        const ZERO: Self = F64x4(unsafe { std::mem::transmute::<[f64; 4], __m256d>([0.0; 4]) });
+        #[inline(always)]
+        fn of(x: f64) -> Self {
+            Self::splat(x)
+        }
+        #[inline(always)]
+        fn mul_add(self, a: Self, b: Self) -> Self {
+            F64x4(unsafe { _mm256_fmadd_pd(self.0, a.0, b.0) })
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            F64x4(unsafe { _mm256_sqrt_pd(self.0) })
+        }
+        #[inline(always)]
+        fn max(self, other: Self) -> Self {
+            F64x4(unsafe { _mm256_max_pd(self.0, other.0) })
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            F64x4(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+        }
+        #[inline(always)]
+        fn select_lt(self, rhs: Self, then: Self, other: Self) -> Self {
+            unsafe {
+                let m = _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, rhs.0);
+                F64x4(_mm256_blendv_pd(other.0, then.0, m))
+            }
+        }
+        #[inline(always)]
+        fn lanes_sum(self) -> f64 {
+            // In lane order, as the portable loop sums its four lanes.
+            let a = self.to_array();
+            ((a[0] + a[1]) + a[2]) + a[3]
+        }
+        #[inline(always)]
+        fn lanes_max(self) -> f64 {
+            let a = self.to_array();
+            a.iter().fold(0.0, |m: f64, &x| m.max(x))
         }
     }
 }

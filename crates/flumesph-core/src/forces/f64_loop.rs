@@ -4,6 +4,8 @@ use super::{lane_geometry, lane_terms, Acc, Block, Centre, NeighbourData, PairPa
 use crate::kernel::Shape;
 use crate::rates::Rates;
 use crate::Real;
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+use crate::lane::{x4::F64x4, Lane};
 
 /// Lanes of the f64 blocked pair loop: neighbours are gathered in blocks of `LANES` into
 /// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic (the
@@ -30,7 +32,26 @@ const _: () = {
 #[inline(always)]
 fn columns4(nb: &[&NeighbourData; LANES], j: usize) -> [[Real; LANES]; 4] {
     debug_assert!(j + 4 <= 16);
-    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+    {
+        columns4_x4(nb, j).map(F64x4::to_array)
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
+    {
+        let field = |d: &NeighbourData, m: usize| -> Real {
+            // SAFETY: NeighbourData is repr(C) with 16 Real fields, so fields j..j+4 (j ≤ 12)
+            // lie inside each record.
+            unsafe { *(d as *const NeighbourData).cast::<Real>().add(m) }
+        };
+        std::array::from_fn(|m| std::array::from_fn(|k| field(nb[k], j + m)))
+    }
+}
+
+/// `columns4` as registers.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[inline(always)]
+fn columns4_x4(nb: &[&NeighbourData; LANES], j: usize) -> [F64x4; 4] {
+    debug_assert!(j + 4 <= 16);
     // SAFETY: AVX is enabled at compile time; NeighbourData is repr(C) with 16 Real fields,
     // so fields j..j+4 (j ≤ 12) lie inside each record.
     unsafe {
@@ -41,28 +62,21 @@ fn columns4(nb: &[&NeighbourData; LANES], j: usize) -> [[Real; LANES]; 4] {
         let t1 = _mm256_unpackhi_pd(r0, r1);
         let t2 = _mm256_unpacklo_pd(r2, r3);
         let t3 = _mm256_unpackhi_pd(r2, r3);
-        std::mem::transmute::<[__m256d; 4], [[Real; LANES]; 4]>([
-            _mm256_permute2f128_pd(t0, t2, 0x20),
-            _mm256_permute2f128_pd(t1, t3, 0x20),
-            _mm256_permute2f128_pd(t0, t2, 0x31),
-            _mm256_permute2f128_pd(t1, t3, 0x31),
-        ])
-    }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
-    {
-        let field = |d: &NeighbourData, m: usize| -> Real {
-            // SAFETY: as above.
-            unsafe { *(d as *const NeighbourData).cast::<Real>().add(m) }
-        };
-        std::array::from_fn(|m| std::array::from_fn(|k| field(nb[k], j + m)))
+        [
+            F64x4(_mm256_permute2f128_pd(t0, t2, 0x20)),
+            F64x4(_mm256_permute2f128_pd(t1, t3, 0x20)),
+            F64x4(_mm256_permute2f128_pd(t0, t2, 0x31)),
+            F64x4(_mm256_permute2f128_pd(t1, t3, 0x31)),
+        ]
     }
 }
 
-/// The sums of the head of this module in blocks of `LANES` neighbours (the summation order
-/// differs from a plain loop, so results agree with one to rounding, and are still
+/// The sums of the head of this module in blocks of `LANES` neighbours, the portable form:
+/// an array of `LANES` scalars per field, left to the compiler's vectoriser (the summation
+/// order differs from a plain loop, so results agree with one to rounding, and are still
 /// independent of the thread count).
 #[inline(always)]
-pub(super) fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
+pub(super) fn fluid_particle_lanes<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
     p: &PairParams,
     data: &[NeighbourData],
     a: usize,
@@ -113,6 +127,65 @@ pub(super) fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bo
             let geo = lane_geometry::<Real, K>(&centre, blk.dx[k], blk.dy[k], blk.rho[k]);
             lane_terms::<Real, LANES, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, EXTRAS>(&centre, &blk, k, geo, &mut acc);
         }
+    }
+    acc.finish(p, a.y, a.u, a.v)
+}
+
+/// `fluid_particle_lanes` with one AVX2 register per field: each block of 4 neighbours is a
+/// single "lane" (`F64x4`) of the generic pair arithmetic, written as vector code rather than
+/// left to the vectoriser. Each register lane does what the portable loop's lane does, so
+/// the two give the same bits (tests/integration/numerics.rs).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[inline(always)]
+pub(super) fn fluid_particle_x4<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
+    p: &PairParams,
+    data: &[NeighbourData],
+    a: usize,
+    nbrs: &[u32],
+) -> Rates {
+    let a = &data[a];
+    let s = F64x4::splat;
+    let centre = Centre::new(p, s(a.u), s(a.v), [s(a.rho), s(a.rho)], s(a.p_rho2), s(a.tensile), s(a.c), [s(a.txx), s(a.txy), s(a.tyy)], [s(a.su), s(a.sv)]);
+    let mut acc = Acc::<F64x4, 1>::new();
+    let z = F64x4::ZERO;
+    let shift_rho = EXTRAS && p.shift_ah > 0.0 && p.shift_continuity;
+    let (period, half_period) = match p.periodic.length {
+        Some(l) => (l, 0.5 * l),
+        None => (0.0, Real::INFINITY),
+    };
+    let (period, half, neg_half) = (s(period), s(half_period), s(-half_period));
+    let (ax, ay) = (s(a.x), s(a.y));
+    let dummy = NeighbourData { x: a.x, y: a.y + 1.0e3, rho: a.rho, c: a.c, ..NeighbourData::default() };
+    for chunk in nbrs.chunks(LANES) {
+        let nb: [&NeighbourData; LANES] = std::array::from_fn(|k| if k < chunk.len() { &data[chunk[k] as usize] } else { &dummy });
+        let [x, y, u, v] = columns4_x4(&nb, 0);
+        let [rho, mass, p_rho2, vol] = columns4_x4(&nb, 4);
+        let [txx, txy, tyy, fluid] = if SPS || (EXTRAS && p.xsph_epsilon > 0.0) || DIFFUSION { columns4_x4(&nb, 8) } else { [z; 4] };
+        let [_, _, su, sv] = if shift_rho { columns4_x4(&nb, 12) } else { [z; 4] };
+        // as the portable loop: d − L beyond +L/2, d + L below −L/2
+        let d0 = ax - x;
+        let dx = half.select_lt(d0, d0 - period, d0.select_lt(neg_half, d0 + period, d0));
+        let dy = ay - y;
+        let blk = Block::<F64x4, 1> {
+            dx: [dx],
+            dy: [dy],
+            u: [u],
+            v: [v],
+            rho: [rho],
+            rho_dev: [rho],
+            mass: [mass],
+            p_rho2: [p_rho2],
+            vol: [vol],
+            c: [if ARTIFICIAL { F64x4::from_array(std::array::from_fn(|k| nb[k].c)) } else { z }],
+            txx: [txx],
+            txy: [txy],
+            tyy: [tyy],
+            fluid: [fluid],
+            su: [su],
+            sv: [sv],
+        };
+        let geo = lane_geometry::<F64x4, K>(&centre, dx, dy, rho);
+        lane_terms::<F64x4, 1, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, EXTRAS>(&centre, &blk, 0, geo, &mut acc);
     }
     acc.finish(p, a.y, a.u, a.v)
 }

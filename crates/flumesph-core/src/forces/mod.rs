@@ -15,7 +15,6 @@
 //! a ↔ b and r_ab → −r_ab), which is what conserves momentum.
 pub mod mixed;
 mod f64_loop;
-use f64_loop::fluid_particle;
 
 pub use crate::rates::Rates;
 use rayon::prelude::*;
@@ -242,7 +241,14 @@ impl PairData for [NeighbourData] {
         self[a].is_fluid > 0.0
     }
     fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
-        pick_terms!(fluid_particle, p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+        {
+            wide4_fn(p)
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
+        {
+            lanes4_fn(p)
+        }
     }
     #[inline(always)]
     fn wall(&self, p: &PairParams, a: usize, nbrs: &[u32]) -> Rates {
@@ -250,7 +256,25 @@ impl PairData for [NeighbourData] {
     }
 }
 
+/// The portable f64 loop for the configured terms (what `fluid_fn` picks without AVX2 and
+/// FMA; public so that tests compare it with the vector form).
+pub fn lanes4_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
+    use f64_loop::fluid_particle_lanes;
+    pick_terms!(fluid_particle_lanes, p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
+}
+
+/// The f64 loop with one AVX2 register per field (`lane::x4::F64x4`), what `fluid_fn` picks
+/// with AVX2 and FMA.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+pub fn wide4_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
+    use f64_loop::fluid_particle_x4;
+    pick_terms!(fluid_particle_x4, p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
+}
+
 /// The pair loop the f64 precision runs in this build (reported by `flumesph bench`).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+pub const PAIR_LOOP_F64: &str = "f64, blocks of 4 neighbours, AVX2 (F64x4)";
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
 pub const PAIR_LOOP_F64: &str = "f64, blocks of 4 neighbours";
 
 /// Evaluates the rates of every particle.

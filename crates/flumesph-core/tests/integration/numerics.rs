@@ -1,5 +1,6 @@
-//! The numerics options against their references: mixed precision against f64, Verlet
-//! against the predictor-corrector, and the particle shift.
+//! The numerics options against their references: mixed precision against f64, the f64
+//! loop's vector form against its portable form, Verlet against the predictor-corrector,
+//! and the particle shift.
 use flumesph_core::config::{DiffusionKind, IntegratorKind, KernelKind, TurbulenceKind};
 use flumesph_core::forces::{self, PairParams};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
@@ -12,6 +13,52 @@ use crate::pair_reference;
 fn rms(v: impl Iterator<Item = Real>) -> Real {
     let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
     (s / n.max(1) as Real).sqrt()
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[test]
+fn the_f64_vector_loop_gives_the_portable_loops_bits() {
+    // One AVX2 register per field (`forces::wide4_fn`) against the array-of-4 form
+    // (`forces::lanes4_fn`): lane by lane the same IEEE operations, so every rate is equal
+    // to the bit, for both kernels, closed and periodic patches, and each family of terms:
+    // laminar + SPS + diffusion; artificial viscosity + tensile correction; XSPH + shifting
+    // (with the shift in the continuity).
+    let dx = 5.0e-3;
+    for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+        for periodic in [false, true] {
+            let mut c = config_all_terms(dx, kind);
+            c.gravity = [0.03, -9.81];
+            let (nx, ny) = if periodic { (40, 6) } else { (12, 10) };
+            let mut p = random_patch(nx, ny, dx, 7);
+            if periodic {
+                c.periodic_length = Some(nx as Real * dx);
+            }
+            let mut s = Solver::new(c.clone(), p.clone()).unwrap();
+            for _ in 0..5 {
+                s.step().unwrap();
+            }
+            p = s.particles.clone();
+            let params = PairParams::new(&s.config, *s.kernel());
+            let mut list = flumesph_core::neighbours::NeighbourList::default();
+            list.rebuild(&mut p, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: c.periodic_length });
+            let mut data = Vec::new();
+            forces::pack(&p, s.eos(), &mut data);
+            let mut art = params;
+            (art.laminar, art.artificial_alpha, art.tensile) = (false, 0.1, true);
+            let mut extras = params;
+            (extras.xsph_epsilon, extras.shift_ah, extras.shift_continuity) = (0.5, 0.5 * dx * dx, true);
+            for (terms, pv) in [("laminar+sps+diffusion", params), ("artificial+tensile", art), ("xsph+shift", extras)] {
+                let (mut wide, mut lanes) = (Vec::new(), Vec::new());
+                forces::evaluate_with(&pv, &list, &data[..], forces::wide4_fn(&pv), &mut wide);
+                forces::evaluate_with(&pv, &list, &data[..], forces::lanes4_fn(&pv), &mut lanes);
+                for (i, (w, l)) in wide.iter().zip(&lanes).enumerate() {
+                    let (w, l) = ([w.ax, w.ay, w.drho, w.vx, w.vy, w.grad[0], w.grad[1], w.grad[2], w.grad[3], w.div_r, w.mu_max, w.shift[0], w.shift[1]],
+                                  [l.ax, l.ay, l.drho, l.vx, l.vy, l.grad[0], l.grad[1], l.grad[2], l.grad[3], l.div_r, l.mu_max, l.shift[0], l.shift[1]]);
+                    assert!(w.iter().zip(&l).all(|(a, b)| a == b), "{kind:?} periodic={periodic} {terms}: particle {i} differs: {w:?} against {l:?}");
+                }
+            }
+        }
+    }
 }
 
 #[test]
