@@ -6,8 +6,11 @@
 # 1, 2, 5, 8 run over the resolved bed (issue 28; docs/validation.md, "The resolved bed"):
 #   N        condition-N as it comes
 #   N-60s    the same to 60 s of flow
-#   N-resolved      bed.model = resolved, 20 s, statistics from 10 s (it relaxes in ~14 s at 3 mm)
-#   N-resolved-1mm  the same at Δx = 1 mm
+#   N-resolved        bed.model = resolved with its mixing length, from the column profile,
+#                     20 s, statistics from 10 s (U relaxes in ~14 s at 3 mm)
+#   N-resolved-smag   the same with the Smagorinsky closure, from rest at the drag model's
+#                     column U (uniform), statistics from 8 s (it relaxes in ~4 s at 3 mm)
+#   N-...-1mm         the same at Δx = 1 mm
 #   reference-runs/defaults.sh start    start (or continue) both queues in the background
 #   reference-runs/defaults.sh stop     SIGTERM the runs (each writes a checkpoint) and copy
 #                                       each run's small outputs and newest checkpoint into
@@ -25,13 +28,22 @@ FROZEN=runs/defaults/frozen
 FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
-QUEUE_A=(1 2 5 8 1-60s 2-resolved 8-resolved)
-QUEUE_B=(3 6 4 7 1-resolved 8-60s 5-resolved 1-resolved-1mm)
+QUEUE_A=(1 2 5 8 1-60s 2-resolved-smag 8-resolved-smag)
+QUEUE_B=(3 6 4 7 1-resolved-smag 8-60s 1-resolved 5-resolved-smag 1-resolved-smag-1mm)
 
 one() {  # one NAME: a run of the list above to its end (resuming where a checkpoint exists)
   local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=1)
   [[ $1 == *-60s ]] && sets+=(--set time.t_end=60)
-  [[ $1 == *-resolved* ]] && sets+=(--set bed.model=resolved --set time.t_end=20 --set statistics.start=10)
+  if [[ $1 == *-resolved* ]]; then
+    sets+=(--set bed.model=resolved --set time.t_end=20)
+    if [[ $1 == *-smag* ]]; then
+      local u0
+      u0=$(PYTHONPATH=$FROZEN .venv/bin/python -c "from flumesph import Case; from flumesph.column import solve_case; print(round(solve_case(Case.preset('condition-$n')).depth_averaged_velocity_ms, 4))")
+      sets+=(--set turbulence.model=smagorinsky --set initial.velocity="$u0" --set statistics.start=8)
+    else
+      sets+=(--set statistics.start=10)
+    fi
+  fi
   [[ $1 == *-1mm ]] && sets+=(--set numerics.dx=0.001)
   done_() { finished "$1" && { [[ $name != *-60s ]] || grep -Eq '"t_end_s": (59\.9|[6-9][0-9])' "$1/summary.json"; }; }
   done_ "$dir" || done_ "$KEEP/$name" && return 0
