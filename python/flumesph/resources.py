@@ -24,11 +24,11 @@ FIXED_BYTES = 100e6
 BYTES_PER_EXTRA_THREAD = 160e6
 # Throughput used for the wall-time estimate, by integrator (one force evaluation per Verlet
 # step, two per predictor-corrector step): `flumesph bench --case condition-1` on one thread
-# of the AMD EPYC VM in f64, validated (Verlet) 2.48·10⁶ and sphysics (predictor-corrector)
-# 1.55·10⁶ particle-steps/s; a second thread adds 0.68 and 0.87 of that (4.16·10⁶ and
-# 2.90·10⁶ on two; docs/performance.md).
-PARTICLE_STEPS_PER_S = {"verlet": 2.5e6, "predictor-corrector": 1.5e6}
-SECOND_THREAD_GAIN = {"verlet": 0.68, "predictor-corrector": 0.87}
+# of the AMD EPYC VM in f64 (median of the best readings), validated (Verlet) 3.08·10⁶ and
+# sphysics (predictor-corrector) 1.63·10⁶ particle-steps/s; a second thread adds 0.72 and
+# 0.85 of that (5.30·10⁶ and 3.01·10⁶ on two; docs/performance.md).
+PARTICLE_STEPS_PER_S = {"verlet": 3.1e6, "predictor-corrector": 1.6e6}
+SECOND_THREAD_GAIN = {"verlet": 0.72, "predictor-corrector": 0.85}
 DAY_S = 86400.0
 
 
