@@ -191,7 +191,7 @@ def bed_models_markdown(rows: list[dict[str, Any]]) -> str:
     """The table of docs/validation.md "The resolved bed": per run, U against Table 1, the log
     law (MSEP, fitted k_s), the intensities against Nezu & Nakagawa (resolved; modelled), σ
     and the PDF's shape against Table 2, the surface patterns' celerity against U, wall time."""
-    head = ("| case | bed | Δx mm | window s | wall s | U ± 95 %, m/s | vs Table 1 | drift %/s | MSEP % | k_s fit (T1), mm "
+    head = ("| case | bed | closure | Δx mm | window s | wall s | U ± 95 %, m/s | vs Table 1 | drift %/s | MSEP % | k_s fit (T1), mm "
             "| u_rms / N&N: resolved (modelled) | v_rms / N&N: resolved (modelled) | σ SPH (still), mm | σ Table 2, mm | skew, kurt "
             "| celerity, m/s (peak/baseline) |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
@@ -200,7 +200,7 @@ def bed_models_markdown(rows: list[dict[str, Any]]) -> str:
         cel = (f"{r['celerity_ms']:.3f}" if r["celerity_ms"] is not None else "none") + (
             f" ({r['celerity_peak_to_baseline']:.1f}×)" if r["celerity_peak_to_baseline"] is not None else "")
         lines.append(
-            f"| {r['case']} | {r['bed']} | {r['dx_mm']:g} | {r['window_s'][0]:.1f}-{r['window_s'][1]:.1f} | {r['wall_time_s']:.0f} "
+            f"| {r['case']} | {r['bed']} | {r['turbulence']} | {r['dx_mm']:g} | {r['window_s'][0]:.1f}-{r['window_s'][1]:.1f} | {r['wall_time_s']:.0f} "
             f"| {_f(r['sph_u_ms'], '.4f')}{ci} | {_f(r['sph_u_error_pct'], '+.1f')} % | {_f(r['u_drift_pct_per_s'], '+.2f')} "
             f"| {_f(r['msep_pct'], '.1f')} | {_f(r['fitted_ks_mm'], '.1f')} ({r['table1_ks_mm']:.0f}) "
             f"| {_f(r['u_rms_resolved_nn'], '.3f')} ({_f(r['u_rms_modelled_nn'], '.2f')}) | {_f(r['v_rms_resolved_nn'], '.3f')} ({_f(r['v_rms_modelled_nn'], '.2f')}) "

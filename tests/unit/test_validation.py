@@ -74,5 +74,5 @@ def test_bed_models_markdown_has_a_line_per_run(runs):
     lines = text.strip().splitlines()
     assert len(lines) == 2 + len(rows)
     assert lines[0].count("|") == lines[1].count("|") == lines[2].count("|")
-    assert "| resolved (centreline) | 3 |" in lines[3]
+    assert "| resolved (centreline) | mixing-length | 3 |" in lines[3]
     assert f"{rows[0]['sph_u_ms']:.4f}" in lines[2]
