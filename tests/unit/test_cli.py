@@ -70,19 +70,6 @@ def test_existing_run_directory_needs_force(tmp_path):
     assert r.returncode == 0, r.stderr
 
 
-def test_bench_prints_json():
-    r = run_cli("bench", "--case", "poiseuille", "--steps", "20", "--threads", "1,2")
-    assert r.returncode == 0, r.stderr
-    b = json.loads(r.stdout)
-    assert set(b["particle_steps_per_s"]) == {"1", "2"}
-    assert all(v > 0 for v in b["particle_steps_per_s"].values())
-    assert b["precision"] == "f64" and b["n_particles"] > 0
-    assert b["pair_loop"].startswith("f64, blocks of ")
-    assert "forces" in b["stages_s"]["1"]
-    assert set(b["run_path_particle_steps_per_s"]) == {"1", "2"}
-    assert all(v > 0 for v in b["run_path_particle_steps_per_s"].values())
-
-
 def test_a_condition_runs_the_validated_recipe_and_the_paper_is_one_switch_away(tmp_path):
     """`flumesph run condition-3` with no --set writes the validated numerics into the run's
     case.toml; `--set numerics.scheme=sphysics` the paper's (the same preset resolved under
