@@ -158,6 +158,7 @@ class Simulation:
             # temporary files of writes cut short by a kill (the real files are complete or absent)
             for stale in [*directory.glob(".*.tmp"), *directory.glob("snapshots/.*.tmp")]:
                 stale.unlink(missing_ok=True)
+            (directory / "snapshots").mkdir(exist_ok=True)  # a user may have deleted the snapshots to save space
             sim = cls(stored, out=directory, _resume=True, _lock=lock)
             read_latest(sim, directory / "checkpoint")
             if asked != stored:
@@ -386,7 +387,9 @@ class Simulation:
         name = f"particles_{len(self._snapshots):06d}.vtp"
         write_atomic(self.out / "snapshots" / name, vtp_bytes(self.particles(), self.time))
         self._snapshots.append((self.time, name))
-        write_atomic(self.out / "snapshots" / "particles.pvd", pvd_text(self._snapshots))
+        # the time index lists the snapshots that are there (earlier ones may have been deleted)
+        kept = [(t, n) for t, n in self._snapshots if (self.out / "snapshots" / n).exists()]
+        write_atomic(self.out / "snapshots" / "particles.pvd", pvd_text(kept))
 
     def _write_tables(self) -> None:
         if self.out is None:

@@ -135,6 +135,21 @@ def test_resume_refuses_a_different_case_but_may_extend_the_run(tmp_path):
     assert sim.time >= 0.05 and sim.case["time.t_end"] == 0.05
 
 
+def test_a_finished_run_whose_snapshots_were_deleted_extends_and_indexes_what_is_there(tmp_path):
+    import shutil
+
+    out = tmp_path / "run"
+    cli(*run_args(out))
+    shutil.rmtree(out / "snapshots")  # a user making room
+    cli("run", str(out), "--resume", "--no-progress", "--set", "time.t_end=0.06")
+    assert json.loads((out / "summary.json").read_text())["status"] == "completed"
+    written = sorted(p.name for p in (out / "snapshots").glob("*.vtp"))
+    assert written
+    pvd = (out / "snapshots" / "particles.pvd").read_text()
+    assert sorted(pvd.count(n) for n in written) == [1] * len(written)
+    assert pvd.count('file="') == len(written)  # only the files that exist
+
+
 def test_load_errors_are_clear(tmp_path):
     with pytest.raises(CheckpointError, match="not a run directory"):
         Simulation.load(tmp_path)
