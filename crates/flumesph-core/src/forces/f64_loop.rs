@@ -5,7 +5,8 @@ use crate::kernel::Shape;
 use crate::rates::Rates;
 use crate::Real;
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-use crate::lane::{x4::F64x4, Lane};
+use crate::lane::x4::F64x4;
+use crate::lane::Lane;
 
 /// Lanes of the f64 blocked pair loop: neighbours are gathered in blocks of `LANES` into
 /// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic (the
@@ -71,22 +72,55 @@ fn columns4_x4(nb: &[&NeighbourData; LANES], j: usize) -> [F64x4; 4] {
     }
 }
 
-/// The sums of the head of this module in blocks of `LANES` neighbours, the portable form:
-/// an array of `LANES` scalars per field, left to the compiler's vectoriser (the summation
-/// order differs from a plain loop, so results agree with one to rounding, and are still
-/// independent of the thread count).
+/// How a block of `LANES` neighbours' fields is held: as `L` lanes of type `Self` (4
+/// scalars, the portable form, left to the compiler's vectoriser; or one `F64x4` register).
+pub(super) trait Columns<const L: usize>: Lane {
+    /// Fields j … j+3 of the block, each as `L` lanes (`columns4`).
+    fn columns(nb: &[&NeighbourData; LANES], j: usize) -> [[Self; L]; 4];
+    /// One value per neighbour of the block, as `L` lanes.
+    fn gather(f: impl Fn(usize) -> Real) -> [Self; L];
+}
+
+impl Columns<LANES> for Real {
+    #[inline(always)]
+    fn columns(nb: &[&NeighbourData; LANES], j: usize) -> [[Real; LANES]; 4] {
+        columns4(nb, j)
+    }
+    #[inline(always)]
+    fn gather(f: impl Fn(usize) -> Real) -> [Real; LANES] {
+        std::array::from_fn(f)
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+impl Columns<1> for F64x4 {
+    #[inline(always)]
+    fn columns(nb: &[&NeighbourData; LANES], j: usize) -> [[F64x4; 1]; 4] {
+        columns4_x4(nb, j).map(|c| [c])
+    }
+    #[inline(always)]
+    fn gather(f: impl Fn(usize) -> Real) -> [F64x4; 1] {
+        [F64x4::from_array(std::array::from_fn(f))]
+    }
+}
+
+/// The sums of the head of this module in blocks of `LANES` neighbours, held as `F` (the
+/// summation order differs from a plain loop, so results agree with one to rounding, and
+/// are still independent of the thread count). Both forms of `Columns` do the same IEEE
+/// operations lane by lane, so they give the same bits (tests/integration/numerics.rs).
 #[inline(always)]
-pub(super) fn fluid_particle_lanes<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
+pub(super) fn fluid_particle<F: Columns<L>, const L: usize, K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
     p: &PairParams,
     data: &[NeighbourData],
     a: usize,
     nbrs: &[u32],
 ) -> Rates {
     let a = &data[a];
+    let s = F::of;
     // f64 takes the density differences of ρ itself (reference density 0).
-    let centre = Centre::new(p, a.u, a.v, [a.rho, a.rho], a.p_rho2, a.tensile, a.c, [a.txx, a.txy, a.tyy], [a.su, a.sv]);
-    let mut acc = Acc::<Real, LANES>::new();
-    let z = [0.0; LANES];
+    let centre = Centre::new(p, s(a.u), s(a.v), [s(a.rho), s(a.rho)], s(a.p_rho2), s(a.tensile), s(a.c), [s(a.txx), s(a.txy), s(a.tyy)], [s(a.su), s(a.sv)]);
+    let mut acc = Acc::<F, L>::new();
+    let z = [F::ZERO; L];
     // EXTRAS: XSPH or shifting is on (a compile-time false drops their sums from the loop,
     // ≈ 5 % of the force stage with both off: docs/performance.md, "How the numbers moved").
     let shift_rho = EXTRAS && p.shift_ah > 0.0 && p.shift_continuity;
@@ -94,20 +128,23 @@ pub(super) fn fluid_particle_lanes<K: Shape, const TENSILE: bool, const ARTIFICI
         Some(l) => (l, 0.5 * l),
         None => (0.0, Real::INFINITY),
     };
+    let (period, half, neg_half) = (s(period), s(half_period), s(-half_period));
+    let (ax, ay) = (s(a.x), s(a.y));
     // A massless dummy 1 km above pads the last block: outside the support, adds zero.
     let dummy = NeighbourData { x: a.x, y: a.y + 1.0e3, rho: a.rho, c: a.c, ..NeighbourData::default() };
     for chunk in nbrs.chunks(LANES) {
         let nb: [&NeighbourData; LANES] = std::array::from_fn(|k| if k < chunk.len() { &data[chunk[k] as usize] } else { &dummy });
-        let [x, y, u, v] = columns4(&nb, 0);
-        let [rho, mass, p_rho2, vol] = columns4(&nb, 4);
-        let [txx, txy, tyy, fluid] = if SPS || (EXTRAS && p.xsph_epsilon > 0.0) || DIFFUSION { columns4(&nb, 8) } else { [z; 4] };
-        let [_, _, su, sv] = if shift_rho { columns4(&nb, 12) } else { [z; 4] };
-        let blk = Block::<Real, LANES> {
+        let [x, y, u, v] = F::columns(&nb, 0);
+        let [rho, mass, p_rho2, vol] = F::columns(&nb, 4);
+        let [txx, txy, tyy, fluid] = if SPS || (EXTRAS && p.xsph_epsilon > 0.0) || DIFFUSION { F::columns(&nb, 8) } else { [z; 4] };
+        let [_, _, su, sv] = if shift_rho { F::columns(&nb, 12) } else { [z; 4] };
+        let blk = Block::<F, L> {
+            // d − L beyond +L/2, d + L below −L/2
             dx: std::array::from_fn(|k| {
-                let d0 = a.x - x[k];
-                if d0 > half_period { d0 - period } else if d0 < -half_period { d0 + period } else { d0 }
+                let d0 = ax - x[k];
+                half.select_lt(d0, d0 - period, d0.select_lt(neg_half, d0 + period, d0))
             }),
-            dy: std::array::from_fn(|k| a.y - y[k]),
+            dy: std::array::from_fn(|k| ay - y[k]),
             u,
             v,
             rho,
@@ -115,7 +152,7 @@ pub(super) fn fluid_particle_lanes<K: Shape, const TENSILE: bool, const ARTIFICI
             mass,
             p_rho2,
             vol,
-            c: if ARTIFICIAL { std::array::from_fn(|k| nb[k].c) } else { z },
+            c: if ARTIFICIAL { F::gather(|k| nb[k].c) } else { z },
             txx,
             txy,
             tyy,
@@ -123,69 +160,10 @@ pub(super) fn fluid_particle_lanes<K: Shape, const TENSILE: bool, const ARTIFICI
             su,
             sv,
         };
-        for k in 0..LANES {
-            let geo = lane_geometry::<Real, K>(&centre, blk.dx[k], blk.dy[k], blk.rho[k]);
-            lane_terms::<Real, LANES, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, EXTRAS>(&centre, &blk, k, geo, &mut acc);
+        for k in 0..L {
+            let geo = lane_geometry::<F, K>(&centre, blk.dx[k], blk.dy[k], blk.rho[k]);
+            lane_terms::<F, L, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, EXTRAS>(&centre, &blk, k, geo, &mut acc);
         }
-    }
-    acc.finish(p, a.y, a.u, a.v)
-}
-
-/// `fluid_particle_lanes` with one AVX2 register per field: each block of 4 neighbours is a
-/// single "lane" (`F64x4`) of the generic pair arithmetic, written as vector code rather than
-/// left to the vectoriser. Each register lane does what the portable loop's lane does, so
-/// the two give the same bits (tests/integration/numerics.rs).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-#[inline(always)]
-pub(super) fn fluid_particle_x4<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
-    p: &PairParams,
-    data: &[NeighbourData],
-    a: usize,
-    nbrs: &[u32],
-) -> Rates {
-    let a = &data[a];
-    let s = F64x4::splat;
-    let centre = Centre::new(p, s(a.u), s(a.v), [s(a.rho), s(a.rho)], s(a.p_rho2), s(a.tensile), s(a.c), [s(a.txx), s(a.txy), s(a.tyy)], [s(a.su), s(a.sv)]);
-    let mut acc = Acc::<F64x4, 1>::new();
-    let z = F64x4::ZERO;
-    let shift_rho = EXTRAS && p.shift_ah > 0.0 && p.shift_continuity;
-    let (period, half_period) = match p.periodic.length {
-        Some(l) => (l, 0.5 * l),
-        None => (0.0, Real::INFINITY),
-    };
-    let (period, half, neg_half) = (s(period), s(half_period), s(-half_period));
-    let (ax, ay) = (s(a.x), s(a.y));
-    let dummy = NeighbourData { x: a.x, y: a.y + 1.0e3, rho: a.rho, c: a.c, ..NeighbourData::default() };
-    for chunk in nbrs.chunks(LANES) {
-        let nb: [&NeighbourData; LANES] = std::array::from_fn(|k| if k < chunk.len() { &data[chunk[k] as usize] } else { &dummy });
-        let [x, y, u, v] = columns4_x4(&nb, 0);
-        let [rho, mass, p_rho2, vol] = columns4_x4(&nb, 4);
-        let [txx, txy, tyy, fluid] = if SPS || (EXTRAS && p.xsph_epsilon > 0.0) || DIFFUSION { columns4_x4(&nb, 8) } else { [z; 4] };
-        let [_, _, su, sv] = if shift_rho { columns4_x4(&nb, 12) } else { [z; 4] };
-        // as the portable loop: d − L beyond +L/2, d + L below −L/2
-        let d0 = ax - x;
-        let dx = half.select_lt(d0, d0 - period, d0.select_lt(neg_half, d0 + period, d0));
-        let dy = ay - y;
-        let blk = Block::<F64x4, 1> {
-            dx: [dx],
-            dy: [dy],
-            u: [u],
-            v: [v],
-            rho: [rho],
-            rho_dev: [rho],
-            mass: [mass],
-            p_rho2: [p_rho2],
-            vol: [vol],
-            c: [if ARTIFICIAL { F64x4::from_array(std::array::from_fn(|k| nb[k].c)) } else { z }],
-            txx: [txx],
-            txy: [txy],
-            tyy: [tyy],
-            fluid: [fluid],
-            su: [su],
-            sv: [sv],
-        };
-        let geo = lane_geometry::<F64x4, K>(&centre, dx, dy, rho);
-        lane_terms::<F64x4, 1, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, EXTRAS>(&centre, &blk, 0, geo, &mut acc);
     }
     acc.finish(p, a.y, a.u, a.v)
 }

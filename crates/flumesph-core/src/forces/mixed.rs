@@ -415,7 +415,7 @@ fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL:
 /// but without AVX-512; public so that tests cover it on AVX-512 machines too).
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
 pub fn wide8_fn(p: &PairParams) -> FluidFn<MixedData> {
-    pick_terms!(fluid_particle_wide::<crate::lane::x8::F32x8>, p)
+    pick_terms!(fluid_particle_wide [crate::lane::x8::F32x8], p)
 }
 
 /// The portable 8-lane f32 loop for the configured terms (what `fluid_fn` picks without
@@ -447,7 +447,7 @@ impl PairData for MixedData {
         }
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
         {
-            pick_terms!(fluid_particle_wide::<crate::lane::x16::F32x16>, p)
+            pick_terms!(fluid_particle_wide [crate::lane::x16::F32x16], p)
         }
         #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma", not(target_feature = "avx512f")))]
         {

@@ -205,12 +205,12 @@ pub type FluidFn<D> = fn(&PairParams, &D, usize, &[u32]) -> Rates;
 /// Expands to the monomorphised `$f::<$k, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION[, extra…]>` for
 /// the configured terms and kernel of `$p`.
 /// `pick_terms!(f, p; extra, …)` appends further const conditions (the f64 loop's EXTRAS);
-/// `pick_terms!(f::<W>, p)` puts a type parameter first (the mixed loop's vector type).
+/// `pick_terms!(f [W, …], p)` puts generic arguments first (the lane type, its lanes).
 macro_rules! pick_terms {
-    ($f:ident $(::<$w:ty>)?, $p:expr $(; $extra:expr)*) => {{
+    ($f:ident $([$($w:tt)*])?, $p:expr $(; $extra:expr)*) => {{
         macro_rules! by_terms {
             ($k:ty) => {
-                $crate::forces::pick_consts!($f [$($w)?], $k; ; $p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps, $p.diffusion > 0.0 $(, $extra)*)
+                $crate::forces::pick_consts!($f [$($($w)* ,)?], $k; ; $p.tensile, $p.artificial_alpha > 0.0, $p.laminar, $p.sps, $p.diffusion > 0.0 $(, $extra)*)
             };
         }
         match $p.kernel.kind {
@@ -223,12 +223,12 @@ macro_rules! pick_terms {
 /// `pick_terms`' selection, one condition at a time: `pick_consts!(f [leading type], kernel;
 /// consts chosen so far; conditions left)` branches on the first condition left.
 macro_rules! pick_consts {
-    ($f:ident [$($w:ty)?], $k:ty; $($done:expr),*; ) => { $f::<$($w,)? $k, $($done),*> as _ };
-    ($f:ident [$($w:ty)?], $k:ty; $($done:expr),*; $c:expr $(, $rest:expr)*) => {
+    ($f:ident [$($w:tt)*], $k:ty; $($done:expr),*; ) => { $f::<$($w)* $k, $($done),*> as _ };
+    ($f:ident [$($w:tt)*], $k:ty; $($done:expr),*; $c:expr $(, $rest:expr)*) => {
         if $c {
-            $crate::forces::pick_consts!($f [$($w)?], $k; $($done,)* true; $($rest),*)
+            $crate::forces::pick_consts!($f [$($w)*], $k; $($done,)* true; $($rest),*)
         } else {
-            $crate::forces::pick_consts!($f [$($w)?], $k; $($done,)* false; $($rest),*)
+            $crate::forces::pick_consts!($f [$($w)*], $k; $($done,)* false; $($rest),*)
         }
     };
 }
@@ -259,16 +259,16 @@ impl PairData for [NeighbourData] {
 /// The portable f64 loop for the configured terms (what `fluid_fn` picks without AVX2 and
 /// FMA; public so that tests compare it with the vector form).
 pub fn lanes4_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
-    use f64_loop::fluid_particle_lanes;
-    pick_terms!(fluid_particle_lanes, p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
+    use f64_loop::fluid_particle;
+    pick_terms!(fluid_particle [Real, 4], p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
 }
 
 /// The f64 loop with one AVX2 register per field (`lane::x4::F64x4`), what `fluid_fn` picks
 /// with AVX2 and FMA.
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
 pub fn wide4_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
-    use f64_loop::fluid_particle_x4;
-    pick_terms!(fluid_particle_x4, p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
+    use f64_loop::fluid_particle;
+    pick_terms!(fluid_particle [crate::lane::x4::F64x4, 1], p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
 }
 
 /// The pair loop the f64 precision runs in this build (reported by `flumesph bench`).

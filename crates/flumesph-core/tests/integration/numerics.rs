@@ -26,21 +26,7 @@ fn the_f64_vector_loop_gives_the_portable_loops_bits() {
     let dx = 5.0e-3;
     for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
         for periodic in [false, true] {
-            let mut c = config_all_terms(dx, kind);
-            c.gravity = [0.03, -9.81];
-            let (nx, ny) = if periodic { (40, 6) } else { (12, 10) };
-            let mut p = random_patch(nx, ny, dx, 7);
-            if periodic {
-                c.periodic_length = Some(nx as Real * dx);
-            }
-            let mut s = Solver::new(c.clone(), p.clone()).unwrap();
-            for _ in 0..5 {
-                s.step().unwrap();
-            }
-            p = s.particles.clone();
-            let params = PairParams::new(&s.config, *s.kernel());
-            let mut list = flumesph_core::neighbours::NeighbourList::default();
-            list.rebuild(&mut p, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: c.periodic_length });
+            let (s, p, list, params) = stepped_patch(dx, kind, periodic);
             let mut data = Vec::new();
             forces::pack(&p, s.eos(), &mut data);
             let mut art = params;
@@ -72,25 +58,7 @@ fn mixed_precision_matches_the_f64_reference() {
     let dx = 5.0e-3;
     for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
         for periodic in [false, true] {
-            let mut c = config_all_terms(dx, kind);
-            c.gravity = [0.03, -9.81];
-            let (nx, ny) = if periodic { (40, 6) } else { (12, 10) };
-            let mut p = random_patch(nx, ny, dx, 11);
-            if periodic {
-                c.periodic_length = Some(nx as Real * dx);
-            } else {
-                for x in p.x.iter_mut() {
-                    *x += 0.15;
-                }
-            }
-            let mut s = Solver::new(c.clone(), p).unwrap();
-            for _ in 0..5 {
-                s.step().unwrap();
-            }
-            let params = PairParams::new(&s.config, *s.kernel());
-            let mut p = s.particles.clone();
-            let mut list = flumesph_core::neighbours::NeighbourList::default();
-            list.rebuild(&mut p, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: c.periodic_length });
+            let (s, p, list, params) = stepped_patch(dx, kind, periodic);
             let mut d64 = Vec::new();
             forces::pack(&p, s.eos(), &mut d64);
             let mut d32 = forces::mixed::MixedData::default();
@@ -145,7 +113,7 @@ fn mixed_precision_matches_the_f64_reference() {
             // With particle shifting, its velocity (dr/dt − v) and the velocity correction
             // follow the f64 loop to the same accuracy.
             let mut ps = params;
-            ps.shift_ah = 2.0 * c.h;
+            ps.shift_ah = 2.0 * s.config.h;
             let (mut s64, mut s32) = (Vec::new(), Vec::new());
             forces::evaluate(&ps, &list, &d64[..], &mut s64);
             forces::evaluate(&ps, &list, &d32, &mut s32);

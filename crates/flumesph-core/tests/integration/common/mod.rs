@@ -2,7 +2,9 @@
 //! configuration with every pair term on.
 #![allow(dead_code)]
 use flumesph_core::config::{DiffusionKind, KernelKind, TurbulenceKind};
-use flumesph_core::{ParticleKind, Particles, Real, SolverConfig};
+use flumesph_core::forces::PairParams;
+use flumesph_core::neighbours::{NeighbourList, Periodic};
+use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
 
 /// Deterministic pseudo-random numbers in [0, 1) (64-bit LCG, Knuth's constants).
 pub struct Lcg(pub u64);
@@ -50,4 +52,31 @@ pub fn config_all_terms(dx: Real, kernel: KernelKind) -> SolverConfig {
     c.density_diffusion = DiffusionKind::Fourtakas;
     c.threads = 1;
     c
+}
+
+/// A random patch with every pair term on and gravity, stepped 5 times: closed and 0.15 m
+/// from the origin (where f32(x) alone would lose 1e-5 of Δx), or a periodic strip whose
+/// pairs wrap. Returns the solver, its particles with a fresh neighbour list, and the pair
+/// parameters, for comparing pair loops on one state.
+pub fn stepped_patch(dx: Real, kind: KernelKind, periodic: bool) -> (Solver, Particles, NeighbourList, PairParams) {
+    let mut c = config_all_terms(dx, kind);
+    c.gravity = [0.03, -9.81];
+    let (nx, ny) = if periodic { (40, 6) } else { (12, 10) };
+    let mut p = random_patch(nx, ny, dx, 11);
+    if periodic {
+        c.periodic_length = Some(nx as Real * dx);
+    } else {
+        for x in p.x.iter_mut() {
+            *x += 0.15;
+        }
+    }
+    let mut s = Solver::new(c.clone(), p).unwrap();
+    for _ in 0..5 {
+        s.step().unwrap();
+    }
+    let params = PairParams::new(&s.config, *s.kernel());
+    let mut p = s.particles.clone();
+    let mut list = NeighbourList::default();
+    list.rebuild(&mut p, c.support(), c.neighbour_skin, Periodic { length: c.periodic_length });
+    (s, p, list, params)
 }
