@@ -14,7 +14,7 @@
 //! `EXPLORE_MAX` steps (≈ 0.4 %), and a switch starts it again at `EXPLORE_EVERY`: a machine
 //! whose load does not change stops paying for the trials, and a change of load is still
 //! seen within `EXPLORE_MAX` steps (≈ 15-60 s of wall time at 0.5-2 ms a step). Results
-//! do not depend on the choice: every thread count gives the same bits (tests/determinism.rs),
+//! do not depend on the choice: every thread count gives the same bits (tests/integration/determinism.rs),
 //! so switching changes only the speed.
 use std::sync::Arc;
 use std::time::Duration;

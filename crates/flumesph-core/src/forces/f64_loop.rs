@@ -1,5 +1,5 @@
 //! The f64 pair loop: neighbours gathered in blocks of 4 from the packed records
-//! (`NeighbourData`), then the generic pair terms of forces/mod.rs on each lane.
+//! (`NeighbourData`), then the generic pair terms of forces/pair.rs on each lane.
 use super::{lane_geometry, lane_terms, Acc, Block, Centre, NeighbourData, PairParams};
 use crate::kernel::Shape;
 use crate::rates::Rates;
