@@ -16,6 +16,7 @@
 #                                       each run's small outputs and newest checkpoint into
 #                                       reference-runs/defaults/ to commit
 #   reference-runs/defaults.sh status   where each run is
+#   THREADS=2 reference-runs/defaults.sh queue NAME   one run on two threads (the same bits)
 # A run whose folder is in reference-runs/defaults/ but not under runs/defaults/ is restored
 # from there first, so a fresh clone continues it.
 set -uo pipefail
@@ -32,7 +33,7 @@ QUEUE_A=(1 2 5 8 1-60s 1-resolved-smag 2-resolved-smag 8-resolved-smag)
 QUEUE_B=(3 6 4 7 8-60s 1-resolved 5-resolved-smag 1-resolved-smag-1mm)
 
 one() {  # one NAME: a run of the list above to its end (resuming where a checkpoint exists)
-  local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=1)
+  local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=${THREADS:-1})
   [[ $1 == *-60s ]] && sets+=(--set time.t_end=60)
   if [[ $1 == *-resolved* ]]; then
     sets+=(--set bed.model=resolved --set time.t_end=20)
