@@ -8,11 +8,11 @@ use crate::Real;
 use crate::lane::x4::F64x4;
 use crate::lane::Lane;
 
-/// Lanes of the f64 blocked pair loop: neighbours are gathered in blocks of `LANES` into
-/// struct-of-arrays scratch, then every lane runs the same branch-free arithmetic (the
-/// generic `lane_geometry`/`lane_terms`, as the mixed loop) so the compiler emits vector
-/// instructions (one ymm register per field). Tested against the O(N²) reference kept in
-/// the test code (tests/integration/pair_reference), the mixed loop against this one.
+/// Neighbours per block of the f64 pair loop: each block is gathered into
+/// struct-of-arrays form (`Columns`: 4 scalars, or one `F64x4` register per field), then
+/// runs the generic `lane_geometry`/`lane_terms`, as the mixed loop. Tested against the
+/// O(N²) reference kept in the test code (tests/integration/pair_reference), the mixed loop
+/// against this one.
 const LANES: usize = 4;
 
 // `columns4` reads fields by position: the blocks are 4 lanes, and NeighbourData keeps

@@ -14,9 +14,9 @@ use super::PairParams;
 
 /// One neighbour block of the pair loop in struct-of-arrays form: `L` lanes of the
 /// separations r_a − r_b (already minimum-image, in the loop's type F) and of the
-/// neighbour fields. Every lane runs the same branch-free arithmetic, so the compiler
-/// emits vector instructions (L = 4 for f64 and 8 for f32: one 256-bit register per
-/// field).
+/// neighbour fields. Every lane runs the same branch-free arithmetic: with F a scalar the
+/// compiler vectorises across the L lanes; with F a vector register (`lane::x4`, `x8`,
+/// `x16`) L is 1 and each lane is a whole block of neighbours.
 #[derive(Clone, Copy)]
 pub(crate) struct Block<F: Lane, const L: usize> {
     pub dx: [F; L],
@@ -180,7 +180,7 @@ pub(crate) fn lane_geometry<F: Lane, K: Shape>(a: &Centre<F>, dx: F, dy: F, rho_
     [r2, a.alpha_w * ws, a.alpha_f * fs, qs * rho_sum * inv_all, qs * r2eta * inv_all]
 }
 
-/// The pair terms of lane k added to the lane sums: the sums of the head of this module
+/// The pair terms of lane k added to the lane sums: the sums of the head of forces/mod.rs
 /// (the summation order differs from a plain loop, so results agree with one to rounding,
 /// and are still independent of the thread count).
 #[inline(always)]
