@@ -15,6 +15,7 @@ from .case import Case
 from .column import solve_case
 from .errors import OutputError
 from .output import read_vtp, write_atomic
+from .validation import flow_scales
 
 
 def _plt():
@@ -59,14 +60,11 @@ class Run:
 
 
 def _u_star(run: Run) -> float:
-    c = run.case
-    h_w = (run.summary.get("water_depth_mm") or 1e3 * (c["domain.depth"] - c.datum)) * 1e-3
-    return c.shear_velocity(h_w)
+    return flow_scales(run.case, run.summary)[2]
 
 
 def _surface(run: Run) -> float:
-    wd = run.summary.get("water_depth_mm")
-    return (wd * 1e-3 + run.case.datum) if wd else run.case["domain.depth"]
+    return flow_scales(run.case, run.summary)[1]
 
 
 def fig07(run, plt, path):

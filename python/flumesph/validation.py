@@ -56,14 +56,28 @@ def read_profiles(run: Path) -> dict[str, np.ndarray] | None:
     return {c: df[c].to_numpy(dtype=float) for c in df.columns}
 
 
+def flow_scales(case: Case, summary: dict[str, Any]) -> tuple[float, float, float]:
+    """(h_w, H, u*) of a run, m, m, m/s: the water depth above the datum (the summary's, else
+    the laid-out depth), the mean surface above y = 0, and the shear velocity for h_w: the
+    scales of the report's profiles (Fig. 14) and of the intensity ratios here."""
+    wd = summary.get("water_depth_mm")
+    h_w = wd * 1e-3 if wd else case["domain.depth"] - case.datum
+    return h_w, h_w + case.datum, case.shear_velocity(h_w)
+
+
+def _read_run(run: Path) -> tuple[Case, dict[str, Any], dict[str, np.ndarray] | None]:
+    return Case.from_toml(run / "case.toml"), json.loads((run / "summary.json").read_text()), read_profiles(run)
+
+
 def condition_row(run: str | Path) -> dict[str, Any]:
     """One validation row from a run directory (case.toml, summary.json, profiles.csv)."""
     run = Path(run)
-    case = Case.from_toml(run / "case.toml")
-    s = json.loads((run / "summary.json").read_text())
+    return _condition_row(run, *_read_run(run))
+
+
+def _condition_row(run: Path, case: Case, s: dict[str, Any], prof: dict[str, np.ndarray] | None) -> dict[str, Any]:
     col = solve_case(case)
     ref_u = case["reference.mean_velocity"] or math.nan
-    prof = read_profiles(run)
     surface = run_surface(case, s)
     u = s["depth_averaged_velocity_ms"]
     last = None
@@ -160,12 +174,9 @@ def bed_model_row(run: str | Path) -> dict[str, Any]:
     agreement; y and H as Fig. 14), the surface PDF's skewness and kurtosis, and the
     celerity of the surface patterns with its fit (analysis.celerity_fit, as Fig. 16)."""
     run = Path(run)
-    row = condition_row(run)
-    case = Case.from_toml(run / "case.toml")
-    s = json.loads((run / "summary.json").read_text())
-    prof = read_profiles(run)
-    h_w = (s.get("water_depth_mm") or 1e3 * (case["domain.depth"] - case.datum)) * 1e-3
-    u_star, H = case.shear_velocity(h_w), h_w + case.datum
+    case, s, prof = _read_run(run)
+    row = _condition_row(run, case, s, prof)
+    _, H, u_star = flow_scales(case, s)
     row["bed"] = case["bed.model"] + (f" ({case['bed.section']})" if case["bed.model"] == "resolved" else "")
     row["u_star_ms"] = u_star
     for kind, suffix in (("resolved", ""), ("modelled", "_modelled")):
@@ -181,7 +192,7 @@ def bed_model_row(run: str | Path) -> dict[str, Any]:
             if sf.sizes["time"] >= 10:
                 e, x, t = sf.elevation.values, sf.x.values, sf.time.values
                 st = an.surface_statistics(e)
-                fit = an.celerity_fit(e, x, float(np.median(np.diff(t))), max_separation=0.06)
+                fit = an.celerity_fit(e, x, float(np.median(np.diff(t))))
                 row.update(skewness=st["skewness"], kurtosis=st["kurtosis"], celerity_ms=fit["celerity_ms"],
                            celerity_peak_to_baseline=fit["peak_to_baseline"], celerity_verdict=fit["verdict"])
     return row
