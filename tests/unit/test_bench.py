@@ -1,11 +1,7 @@
 """flumesph.bench through `flumesph bench`: the JSON it prints, per thread count."""
 import json
-import subprocess
-import sys
 
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "flumesph", *args], capture_output=True, text=True)
+from flumesph_cli import run_cli
 
 
 def test_bench_prints_json():

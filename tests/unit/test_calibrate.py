@@ -2,8 +2,6 @@
 conditions that differ in slope alone, Table 1 by default, and the reference CSV's errors."""
 import json
 import math
-import subprocess
-import sys
 
 import pytest
 
@@ -11,11 +9,13 @@ from flumesph import Case, CaseError
 from flumesph.calibrate import Reference, calibrate, floor, read_reference, table1
 from flumesph.column import solve_case
 
+from flumesph_cli import run_cli
+
 HEADER = "name,water_depth_m,bed_slope,mean_velocity_ms,sphere_diameter_m,roughness_height_m\n"
 
 
 def cli(*args):
-    return subprocess.run([sys.executable, "-m", "flumesph", "calibrate", *args], capture_output=True, text=True, timeout=300)
+    return run_cli("calibrate", *args)
 
 
 def test_a_planted_drag_coefficient_is_recovered(tmp_path):

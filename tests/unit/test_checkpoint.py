@@ -15,6 +15,8 @@ import pytest
 from flumesph import Case, CheckpointError, Simulation
 from flumesph.output import RunLock
 
+from flumesph_cli import run_cli
+
 SETS = [
     "numerics.dx=0.003", 'initial.velocity="column"', "numerics.threads=1", "time.t_end=0.04",
     "output.timeseries_interval=0.002", "output.snapshot_interval=0.01", "statistics.interval=0.004",
@@ -23,10 +25,9 @@ SETS = [
 
 
 def cli(*args, check=True):
-    cmd = [sys.executable, "-m", "flumesph", *args]
-    r = subprocess.run(cmd, capture_output=True, text=True)
+    r = run_cli(*args)
     if check and r.returncode != 0:
-        raise AssertionError(f"{cmd} → {r.returncode}\n{r.stderr}")
+        raise AssertionError(f"flumesph {' '.join(args)} → {r.returncode}\n{r.stderr}")
     return r
 
 

@@ -1,16 +1,12 @@
 """The command line: contract of design.md, one-line errors with exit status 2."""
 import json
-import subprocess
-import sys
 
 import pytest
 
 import flumesph
 from flumesph.cli import main, parse_value
 
-
-def run_cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "flumesph", *args], capture_output=True, text=True, cwd=cwd)
+from flumesph_cli import run_cli
 
 
 def test_presets_lists_every_preset(capsys):

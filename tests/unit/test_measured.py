@@ -2,8 +2,6 @@
 above the datum, points outside the run's profile, and the file's errors."""
 import json
 import re
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
@@ -11,11 +9,9 @@ import pytest
 
 from flumesph import Case
 
+from flumesph_cli import run_cli as cli
+
 SETS = ["--set", "domain.length=0.03", "--set", "numerics.dx=0.003", "--set", "time.t_end=0.06", "--set", "statistics.start=0.0", "--set", "statistics.interval=0.01"]
-
-
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "flumesph", *args], capture_output=True, text=True, timeout=300)
 
 
 @pytest.fixture(scope="module")

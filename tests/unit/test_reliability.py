@@ -15,23 +15,9 @@ from flumesph import Case, CaseError, Simulation
 from flumesph.errors import OutputError
 from flumesph.output import RunLock
 
+from flumesph_cli import one_error_line, run_cli as cli, stderr_lines
+
 TINY = ["--set", "domain.length=0.03", "--set", "domain.depth=0.012", "--set", "numerics.dx=0.002"]
-
-
-def cli(*args, cwd=None, env=None):
-    return subprocess.run([sys.executable, "-m", "flumesph", *args], capture_output=True, text=True, cwd=cwd, env=env)
-
-
-def stderr_lines(r):
-    return [l for l in r.stderr.splitlines() if l.strip()]
-
-
-def one_error_line(r):
-    lines = stderr_lines(r)
-    assert r.returncode == 2, r.stderr
-    assert len(lines) == 1 and lines[0].startswith("error: "), r.stderr
-    assert "Traceback" not in r.stderr
-    return lines[0]
 
 
 # any bytes in --------------------------------------------------------------------------

@@ -10,12 +10,7 @@ import pytest
 from flumesph import Case, CaseError, Simulation
 from flumesph.resources import check_fits, estimate, long_run_warning
 
-
-def one_error_line(r):
-    lines = [l for l in r.stderr.splitlines() if l.strip()]
-    assert r.returncode == 2, r.stderr
-    assert len(lines) == 1 and lines[0].startswith("error: "), r.stderr
-    return lines[0]
+from flumesph_cli import one_error_line
 
 
 @pytest.mark.parametrize("name,dx", [("still-water", 0.0007), ("poiseuille", None), ("incline", 0.0007), ("flume", 0.003), ("condition-1", None), ("condition-8", 0.003)])

@@ -18,6 +18,8 @@ import xarray as xr
 from flumesph import CaseError
 from flumesph.sweep import load_sweep, plan_workers, run_name
 
+from flumesph_cli import run_cli as cli
+
 TINY = """
 [set]
 "domain.length" = 0.03
@@ -34,10 +36,6 @@ def sweep_file(tmp_path, body, t_end=0.04, checkpoint=600.0, base='base = "flume
     path = tmp_path / name
     path.write_text(base + TINY.format(t_end=t_end, checkpoint=checkpoint) + body)
     return path
-
-
-def cli(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "flumesph", *args], capture_output=True, text=True, timeout=300, **kw)
 
 
 # the sweep file -------------------------------------------------------------------------

@@ -1,14 +1,9 @@
 """flumesph.sweep_report through `flumesph sweep`: the report of a sweep over conditions,
 with Table 1 and each condition's best fit."""
-import subprocess
-import sys
-
 import pandas as pd
 import pytest
 
-
-def cli(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "flumesph", *args], capture_output=True, text=True, timeout=300, **kw)
+from flumesph_cli import run_cli as cli
 
 
 def test_a_sweep_over_conditions_draws_table_1_and_each_conditions_best_fit(tmp_path):
