@@ -11,7 +11,10 @@ Inside the statistics window (t ≥ statistics.start), also a grid of probe poin
 (`statistics.profile_columns` x positions × heights every `statistics.dy`): running sums of
 u, u², v, v², uv, τ_xy (total) and ν_t at each point, from which the time-averaged fields
 (stats.nc), their x-averages (the flow is uniform: profiles.csv) and the turbulence
-intensities follow.
+intensities follow. The variances and the covariance are about each point's linear trend
+over the window (sums of t, t², u t and v t too): a flow still speeding up or slowing down
+is not turbulence, and a steady one loses only the variance its slowest swings put on a
+line (of order σ² τ_c/T for a correlation time τ_c in a window T).
 """
 from __future__ import annotations
 
@@ -58,6 +61,9 @@ def steady_time(t: np.ndarray, u: np.ndarray, window: float, tolerance: float) -
 
 
 class FlumeStatistics:
+    # the running sums over the window, per probe point
+    SUMS = ("u", "u2", "v", "v2", "uv", "tau", "nu_t", "tau_sps", "t", "t2", "ut", "vt")
+
     def __init__(self, case) -> None:
         self.case = case
         self.dx = case["numerics.dx"]
@@ -77,7 +83,7 @@ class FlumeStatistics:
         self.surface: list[float] = []
         shape = (len(self.py), len(self.px))
         self.n = np.zeros(shape)
-        self.sums = {k: np.zeros(shape) for k in ("u", "u2", "v", "v2", "uv", "tau", "nu_t", "tau_sps")}
+        self.sums = {k: np.zeros(shape) for k in self.SUMS}
         # the closure's part of τ = ρ(ν₀ + ν_t)S is τ ν_t/(ν₀ + ν_t), sample by sample
         self.nu0 = case["fluid.viscosity"] if case["numerics.viscosity"] == "laminar" else 0.0
         self.samples = 0
@@ -107,7 +113,9 @@ class FlumeStatistics:
             self.n += okr
             with np.errstate(invalid="ignore", divide="ignore"):
                 sps = np.where(q["nu_t"] > 0, q["tau_xy"] * q["nu_t"] / (self.nu0 + q["nu_t"]), 0.0)
-            for key, val in (("u", q["u"]), ("u2", q["u"] ** 2), ("v", q["v"]), ("v2", q["v"] ** 2), ("uv", q["u"] * q["v"]), ("tau", q["tau_xy"]), ("nu_t", q["nu_t"]), ("tau_sps", sps)):
+            tw = t - self.start  # time into the window, for the trend sums
+            for key, val in (("u", q["u"]), ("u2", q["u"] ** 2), ("v", q["v"]), ("v2", q["v"] ** 2), ("uv", q["u"] * q["v"]), ("tau", q["tau_xy"]), ("nu_t", q["nu_t"]), ("tau_sps", sps),
+                             ("t", tw), ("t2", tw * tw), ("ut", q["u"] * tw), ("vt", q["v"] * tw)):
                 self.sums[key] += np.where(ok, val, 0.0).reshape(X.shape)
             self.samples += 1
         return {"depth_averaged_velocity_ms": u_da, "surface_elevation_m": surface}
@@ -122,26 +130,38 @@ class FlumeStatistics:
         self.samples, self.start = int(state["samples"]), float(state["start"])
         self.n = state["n"]
         self.sums = dict(state["sums"])
-        # a checkpoint from before the modelled stress was summed: its profile is unknown
-        self.sums.setdefault("tau_sps", np.full_like(self.n, np.nan, dtype=float))
+        # A checkpoint from before a sum existed: a window already begun does not know it (NaN:
+        # the modelled profile unknown, the variances about the mean with no trend removed); one
+        # not yet begun starts it from zero like the others.
+        missing = np.zeros_like(self.n, dtype=float) if self.samples == 0 else np.full_like(self.n, np.nan, dtype=float)
+        for k in self.SUMS:
+            self.sums.setdefault(k, missing.copy())
 
     # results ------------------------------------------------------------------------
     def window(self) -> np.ndarray:
         return np.asarray(self.t) >= self.start
 
     def fields(self) -> dict[str, np.ndarray] | None:
-        """Time-averaged fields on the (y, x) grid: means, variances, u'v' covariance; NaN
-        where the point was wet in fewer than half of the samples."""
+        """Time-averaged fields on the (y, x) grid: means, variances and the u'v' covariance
+        about each point's linear trend in time; NaN where the point was wet in fewer than
+        half of the samples."""
         if self.samples == 0:
             return None
         n = self.n
         with np.errstate(invalid="ignore", divide="ignore"):
             m = {k: s / n for k, s in self.sums.items()}
         wet = n >= 0.5 * self.samples
+        with np.errstate(invalid="ignore", divide="ignore"):
+            var_t = m["t2"] - m["t"] ** 2
+            has_trend = np.isfinite(var_t) & (var_t > 0)
+            # the covariances with t over √var(t): what the least-squares line takes out
+            sd_t = np.sqrt(np.where(has_trend, var_t, 1.0))
+            gu = np.where(has_trend, (m["ut"] - m["u"] * m["t"]) / sd_t, 0.0)
+            gv = np.where(has_trend, (m["vt"] - m["v"] * m["t"]) / sd_t, 0.0)
         out = {
             "u": m["u"], "v": m["v"],
-            "u_var": np.clip(m["u2"] - m["u"] ** 2, 0.0, None), "v_var": np.clip(m["v2"] - m["v"] ** 2, 0.0, None),
-            "uv_cov": m["uv"] - m["u"] * m["v"], "tau": m["tau"], "nu_t": m["nu_t"], "tau_sps": m["tau_sps"],
+            "u_var": np.clip(m["u2"] - m["u"] ** 2 - gu**2, 0.0, None), "v_var": np.clip(m["v2"] - m["v"] ** 2 - gv**2, 0.0, None),
+            "uv_cov": m["uv"] - m["u"] * m["v"] - gu * gv, "tau": m["tau"], "nu_t": m["nu_t"], "tau_sps": m["tau_sps"],
         }
         modelled = modelled_intensities(m["tau_sps"], self.case["fluid.density"])
         out.update(k_modelled=modelled["k_m2s2"], u_var_modelled=modelled["u_rms_ms"] ** 2, v_var_modelled=modelled["v_rms_ms"] ** 2)
@@ -157,7 +177,8 @@ class FlumeStatistics:
             return None
         meta = {
             "u": ("m/s", "time-mean streamwise velocity"), "v": ("m/s", "time-mean bed-normal velocity"),
-            "u_var": ("m2/s2", "variance of u"), "v_var": ("m2/s2", "variance of v"), "uv_cov": ("m2/s2", "covariance u'v'"),
+            "u_var": ("m2/s2", "variance of u about its linear trend over the window"), "v_var": ("m2/s2", "variance of v about its linear trend over the window"),
+            "uv_cov": ("m2/s2", "covariance u'v' about the linear trends over the window"),
             "tau": ("Pa", "time-mean total shear stress rho (nu + nu_t)(du/dy + dv/dx)"), "nu_t": ("m2/s", "time-mean eddy viscosity"),
             "tau_sps": ("Pa", "time-mean shear stress of the closure rho nu_t (du/dy + dv/dx) (modelled, not resolved)"),
             "k_modelled": ("m2/s2", "MODELLED turbulent kinetic energy the closure stands for: |tau_sps|/(rho a1), Bradshaw a1 = 0.3 (not in the resolved field)"),

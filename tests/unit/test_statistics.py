@@ -1,5 +1,6 @@
-"""The in-run statistics against NumPy on the stored samples, and the probe's Shepard
-interpolation on a linear field (exact where the lattice is symmetric about the point)."""
+"""The in-run statistics against NumPy on the stored samples, a ramp in time kept out of the
+variances, and the probe's Shepard interpolation on a linear field (exact where the lattice
+is symmetric about the point)."""
 import numpy as np
 import pytest
 
@@ -8,7 +9,7 @@ from flumesph.statistics import FlumeStatistics
 
 
 def test_accumulators_match_numpy_on_the_samples(monkeypatch):
-    samples = []
+    samples, times = [], []
     real = FlumeStatistics.sample
 
     def recording(self, sim):
@@ -16,6 +17,7 @@ def test_accumulators_match_numpy_on_the_samples(monkeypatch):
         if sim.time >= self.start:
             X, Y = np.meshgrid(self.px, self.py)
             samples.append(sim.probe(X.ravel(), Y.ravel()))
+            times.append(sim.time)
         return out
 
     monkeypatch.setattr(FlumeStatistics, "sample", recording)
@@ -28,7 +30,11 @@ def test_accumulators_match_numpy_on_the_samples(monkeypatch):
     wet = np.array([(q["shepard"] > 0.5) & np.isfinite(q["u"]) for q in samples]).all(axis=0)
     shape = f["u"].shape
     assert sim.statistics.samples == len(samples) >= 10
-    for name, ref in (("u", u.mean(0)), ("v", v.mean(0)), ("u_var", u.var(0)), ("v_var", v.var(0)), ("uv_cov", (u * v).mean(0) - u.mean(0) * v.mean(0))):
+    # the fluctuations about each point's least-squares line in time
+    A = np.column_stack([np.ones(len(times)), np.array(times)])
+    ru = u - A @ np.linalg.lstsq(A, u, rcond=None)[0]
+    rv = v - A @ np.linalg.lstsq(A, v, rcond=None)[0]
+    for name, ref in (("u", u.mean(0)), ("v", v.mean(0)), ("u_var", (ru**2).mean(0)), ("v_var", (rv**2).mean(0)), ("uv_cov", (ru * rv).mean(0))):
         got = f[name].ravel()[wet]
         # running sums of squares minus squared means: rounding ~1e-16 · u² / var
         assert np.allclose(got, ref[wet], rtol=1e-9, atol=1e-12), name
@@ -43,6 +49,60 @@ def test_accumulators_match_numpy_on_the_samples(monkeypatch):
     # the modelled intensities are their own columns; the resolved ones are the samples' own
     prof = sim.profiles()
     assert np.nanmax(prof["u_rms_modelled_ms"]) > 10 * np.nanmax(prof["u_rms_ms"])
+
+
+class Ramp:
+    """A flow state whose probes read u = 0.3 + 0.01 t + σ_u n₁ and v = σ_v n₂ (white noise,
+    σ_u = 0.02, σ_v = 0.01 m/s) everywhere: a flow speeding up at 0.01 m/s², as the resolved
+    bed's runs do, with turbulence of a known size."""
+
+    def __init__(self, case, seed=0):
+        self.case, self.time, self.rng = case, 0.0, np.random.default_rng(seed)
+
+    def particles(self):
+        x = np.linspace(0.0, self.case["domain.length"], 50, endpoint=False)
+        return {"x": np.repeat(x, 20), "y": np.tile(np.linspace(0.0, 0.04, 20), 50), "u": np.full(1000, 0.3), "is_wall": np.zeros(1000, dtype=bool)}
+
+    def probe(self, x, y):
+        n = len(x)
+        return {"u": 0.3 + 0.01 * self.time + 0.02 * self.rng.normal(size=n), "v": 0.01 * self.rng.normal(size=n), "shepard": np.ones(n),
+                "tau_xy": np.zeros(n), "nu_t": np.zeros(n)}
+
+
+def test_a_ramp_in_time_stays_out_of_the_intensities():
+    """Over a 12-s window of 1200 samples the ramp alone has a standard deviation of
+    0.01 × 12/√12 = 0.035 m/s, more than the turbulence's 0.02: the intensities read the
+    turbulence (within 10 %, about 4 standard errors of 1200 samples), the ramp does not
+    enter the covariance, and a window whose points hold no trend sums (an older
+    checkpoint) falls back to the plain variance about the mean."""
+    case = Case.preset("condition-1").with_overrides({"numerics.dx": 0.003, "statistics.start": 8.0})
+    st, flow = FlumeStatistics(case), Ramp(case)
+    for t in np.linspace(8.0, 20.0, 1200):
+        flow.time = float(t)
+        st.sample(flow)
+    f = st.fields()
+    wet = np.isfinite(f["u_var"])
+    assert wet.mean() > 0.5
+    assert np.allclose(np.sqrt(f["u_var"][wet]), 0.02, rtol=0.1) and np.allclose(np.sqrt(f["v_var"][wet]), 0.01, rtol=0.1)
+    assert np.all(np.abs(f["uv_cov"][wet]) < 4 * 0.02 * 0.01 / np.sqrt(1200))
+    state = st.state_dict()
+    for k in ("t", "t2", "ut", "vt"):
+        del state["sums"][k]
+    old = FlumeStatistics(case)
+    old.load_state_dict(state)
+    plain = np.sqrt(old.fields()["u_var"][wet])
+    assert np.allclose(plain, np.hypot(0.02, 0.01 * 12 / np.sqrt(12)), rtol=0.1)
+    # a checkpoint without those sums taken before the window began: the window gets them all
+    early = FlumeStatistics(case)
+    state = early.state_dict()
+    for k in ("t", "t2", "ut", "vt"):
+        del state["sums"][k]
+    early.load_state_dict(state)
+    flow = Ramp(case)
+    for t in np.linspace(8.0, 20.0, 1200):
+        flow.time = float(t)
+        early.sample(flow)
+    assert np.allclose(np.sqrt(early.fields()["u_var"][wet]), 0.02, rtol=0.1)
 
 
 def test_a_checkpoint_from_before_the_modelled_stress_leaves_it_unknown():
