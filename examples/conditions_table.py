@@ -11,7 +11,7 @@ still-water σ floor get it computed here (10-30 s each)."""
 import sys
 from pathlib import Path
 
-from flumesph.report import Run, _with_still_sigma
+from flumesph.report import Run, with_still_sigma
 from flumesph.validation import bed_model_row, bed_models_markdown, condition_row, defaults_markdown
 
 args = sys.argv[1:]
@@ -25,7 +25,7 @@ for d in (a for a in args if a != "--beds"):
         continue
     row = row_of(d)
     if row["still_sigma_mm"] is None and (run.dir / "surface.nc").exists():
-        _with_still_sigma(run)
+        with_still_sigma(run)
         row["still_sigma_mm"] = run.summary.get("surface_sigma_still_tank_mm")
     rows.append(row)
 print(markdown(rows), end="")

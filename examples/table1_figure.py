@@ -8,11 +8,12 @@ import sys
 from pathlib import Path
 
 from flumesph.sweep import load_sweep, read_records, table
-from flumesph.sweep_report import _plt, _table1
+from flumesph.report import matplotlib_pyplot
+from flumesph.sweep_report import table1_figure
 
 runs, path = Path(sys.argv[1]), Path(sys.argv[2])
 sweep = load_sweep(Path(__file__).parent / "sweeps" / "table1.toml")
 df = table(sweep, read_records(sweep, runs))
 df = df[df["status"] == "completed"]
 print(f"{len(df)} finished runs: {', '.join(df.index)}")
-_table1(df, _plt(), path)
+table1_figure(df, matplotlib_pyplot(), path)

@@ -219,6 +219,38 @@ def cross_correlation(a: np.ndarray, b: np.ndarray, dt: float, max_lag: int | No
     return lags * dt, sums / counts / (sa * sb)
 
 
+def _pair_mean_correlation(h: np.ndarray, x: np.ndarray, k: int, spacing: float, dt: float, max_lag: int) -> np.ndarray:
+    """R(τ) averaged over the gauge pairs (i, i + k) that lie x[k] − x[0] apart (within a
+    quarter of the spacing), on the fluctuations h; all NaN where no pair has a signal."""
+    s = x[k] - x[0]
+    curves = [cross_correlation(h[:, i], h[:, i + k], dt, max_lag)[1] for i in range(len(x) - k) if abs(x[i + k] - x[i] - s) < 0.25 * spacing]
+    if not curves:
+        return np.full(2 * max_lag + 1, np.nan)
+    curves = np.asarray(curves)
+    n = np.isfinite(curves).sum(axis=0)
+    return np.where(n > 0, np.nansum(curves, axis=0) / np.maximum(n, 1), np.nan)
+
+
+def correlation_extreme(elevation: np.ndarray, x: np.ndarray, dt: float, separation: float, max_lag_s: float = 1.0) -> dict:
+    """Fig. 17's extreme: the cross-correlation of the detrended gauges (`fluctuations`)
+    averaged over all pairs `separation` apart (the nearest separation the gauges hold), and
+    its extreme (largest |R|) within |τ| ≤ max_lag_s. Returns separation_m (the one used),
+    r_extreme, lag_s; the paper (after Horoshenkov et al. 2013) finds the extreme at a
+    spatial lag U τ close to the separation. r_extreme and lag_s are None without a signal."""
+    h = fluctuations(elevation)
+    x = np.asarray(x, dtype=float)
+    if len(x) < 2:
+        return {"separation_m": None, "r_extreme": None, "lag_s": None}
+    k = int(np.argmin(np.abs((x[1:] - x[0]) - separation))) + 1
+    max_lag = max(1, min(len(h) // 2, int(round(max_lag_s / dt))))
+    r = _pair_mean_correlation(h, x, k, float(np.min(np.diff(x))), dt, max_lag)
+    out = {"separation_m": float(x[k] - x[0]), "r_extreme": None, "lag_s": None}
+    if np.isfinite(r).any():
+        j = int(np.nanargmax(np.abs(r)))
+        out.update(r_extreme=float(r[j]), lag_s=(j - max_lag) * dt)
+    return out
+
+
 # A travelling pattern: at least this many gauge separations whose correlation peak stands
 # this many times above the correlation's typical level (its median |R| over the lags), at a
 # non-zero lag, on one straight line lag = separation / celerity (coefficient of
@@ -248,8 +280,7 @@ def celerity_fit(elevation: np.ndarray, x: np.ndarray, dt: float, max_separation
         s = float(x[k] - x[0])
         if s > max_separation + 1e-12:
             break
-        curves = [cross_correlation(h[:, i], h[:, i + k], dt, max_lag)[1] for i in range(len(x) - k) if abs(x[i + k] - x[i] - s) < 0.25 * spacing]
-        r = np.nanmean(curves, axis=0)
+        r = _pair_mean_correlation(h, x, k, spacing, dt, max_lag)
         if not np.isfinite(r).any():
             continue
         j = int(np.nanargmax(r))

@@ -18,7 +18,8 @@ from .output import read_vtp, write_atomic
 from .validation import flow_scales
 
 
-def _plt():
+def matplotlib_pyplot():
+    """matplotlib.pyplot on the Agg backend (files only, no display needed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -172,6 +173,15 @@ def fig10(run, plt, path):
     if other is not None and other.csv("profiles.csv") is not None:
         op = other.csv("profiles.csv")
         ax.plot(op["tau_pa"] / tau_b, op["y_m"] / H, "x", ms=3, color="0.4", label=f"compared: {other.dir.name}")
+    from .validation import stress_budget
+
+    b = stress_budget(run.dir, run.case, run.summary)
+    if b is not None:  # the carriers the closure's τ leaves out (validation.stress_budget)
+        ax.plot((b["resolved_pa"] + b["dispersive_pa"]) / tau_b, b["y_m"] / H, "-", lw=1, label="resolved −ρ⟨u′v′⟩ + dispersive")
+        ax.plot(b["rest_pa"] / tau_b, b["y_m"] / H, "--", lw=1, label="rest: numerical (pressure term, sub-kernel)")
+        if abs(b["acceleration_ms2"]) > 0.01 * c["domain.gravity"] * math.sin(math.atan(c["domain.slope"])):
+            above = b["y_m"] >= hd
+            ax.plot(b["need_pa"][above] / tau_b, b["y_m"][above] / H, ":", color="k", lw=1, label=f"needed while U changes at {b['acceleration_ms2']:+.4f} m/s²")
     y = np.linspace(hd, H, 20)
     ax.plot(an.linear_shear_stress(y, tau_b, H, hd) / tau_b, y / H, "-", label="τ_b (H − y)/(H − h_d)")
     ax.set(xlabel="τ / τ_b", ylabel="y / H", title=f"Fig. 10: shear stress (τ_b = {tau_b:.2f} Pa)")
@@ -361,10 +371,19 @@ def headline(run: Run) -> list[str]:
             lines.append(f"surface patterns travel at {fit['celerity_ms']:.3f} m/s (correlation peak {fit['peak_to_baseline']:.1f}× its baseline, r² {fit['r2']:.2f} over {fit['separations_used']} separations)")
         else:
             lines.append(f"surface celerity: {fit['verdict']}")
+    from .validation import stress_shares
+
+    sh = stress_shares(run.dir, run.case, run.summary)
+    if sh is not None:
+        lines.append(
+            f"the stress above the bed is carried {sh['closure']:.0f} % by the closure (ν + ν_t), {sh['resolved']:.0f} % by the resolved "
+            f"−ρ⟨u′v′⟩, {sh['dispersive']:.0f} % by the dispersive stress and {sh['rest']:.0f} % below the kernel scale "
+            "(numerical: the pressure term between particles; validation.stress_budget)"
+        )
     return lines
 
 
-def _with_still_sigma(run: Run) -> None:
+def with_still_sigma(run: Run) -> None:
     """A summary that has the gauges' σ but not its still-tank floor gets the floor here."""
     s = run.summary
     if s.get("surface_sigma_mm") is not None and s.get("surface_sigma_still_tank_mm") is None and run.gauges() is not None:
@@ -414,10 +433,10 @@ def write_report(directory: str | Path, measured: str | Path | None = None, comp
         if profiles is None:
             raise OutputError(f"{run.dir} has no profiles.csv to set against {measured}: the run ended before its statistics window (statistics.start)")
         against = (ms, data, profiles, ms.compare(profiles, run.case.datum, data))
-    _with_still_sigma(run)
+    with_still_sigma(run)
     out = run.dir / "report"
     out.mkdir(exist_ok=True)
-    plt = _plt()
+    plt = matplotlib_pyplot()
     made = []
     if against is not None:
         ms, data, profiles, numbers = against

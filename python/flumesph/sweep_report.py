@@ -12,7 +12,7 @@ import numpy as np
 
 from .errors import OutputError
 from .output import write_atomic
-from .report import _plt, _save, html_page, write_report
+from .report import _save, html_page, matplotlib_pyplot, write_report
 
 # (column, label) of the numbers drawn against each swept parameter
 METRICS = [
@@ -69,7 +69,9 @@ def _against(df, parameter, plt, path, others=()):
     return _save(fig, path)
 
 
-def _table1(df, plt, path):
+def table1_figure(df, plt, path):
+    """Simulated against measured U (95 % intervals, with the column model) and h_w over the
+    runs of a sweep table (`sweep.table`) that carry Table 1's values; None without them."""
     if "reference_velocity_ms" not in df or not np.isfinite(df["reference_velocity_ms"].astype(float)).any():
         return None
     fig, axes = plt.subplots(1, 2, figsize=(9, 4))
@@ -238,7 +240,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
     data = read_measured(measured) if measured is not None else None
     out = directory / "report"
     out.mkdir(exist_ok=True)
-    plt = _plt()
+    plt = matplotlib_pyplot()
     links = {}
     for name in df.index:
         if df.loc[name, "status"] == "completed" and (directory / name / "summary.json").exists():
@@ -253,7 +255,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
     for i, p in enumerate(plan.parameters):
         if p in df:
             figures.append(_against(df, p, plt, out / f"against_{i}.png", others=plan.parameters))
-    figures.append(_table1(df, plt, out / "measured.png"))
+    figures.append(table1_figure(df, plt, out / "measured.png"))
     others = [p for p in plan.parameters if p != "base" and p in df and _numeric(df[p])]
     fits_html = ""
     if "base" in plan.parameters and len(others) == 1 and "velocity_msep_pct" in df:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import json
 import math
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -168,22 +169,90 @@ def defaults_markdown(rows: list[dict[str, Any]]) -> str:
 
 
 # the bed models side by side (issue 28: drag term against the resolved bed) ------------------
+def stress_budget(run: str | Path, case: Case | None = None, summary: dict[str, Any] | None = None) -> dict[str, np.ndarray] | None:
+    """Who carries the shear stress over the bed, from a run's stats.nc (Pa, per height y_m
+    above the flume bed). In uniform flow accelerating at a = dU/dt (the window's drift) the
+    stress across the level y is what the water above it needs, ρ (g sin θ − a)(H − y), with
+    H the mean surface (`need_pa`). The time-mean fields hold three carriers of it: the
+    viscous and closure stress ρ (ν + ν_t) ∂u/∂y (`closure_pa`), the resolved Reynolds stress
+    −ρ ⟨u′v′⟩ (`resolved_pa`), and the dispersive stress of the mean flow's variation along
+    x, −ρ ⟨ũ ṽ⟩ (`dispersive_pa`). What they leave (`rest_pa`) is carried below the
+    fields' kernel scale: the particles' own exchange of momentum, a numerical stress; over
+    the mean shear ∂ū/∂y (`shear_rate_s`, of u_profile) it is a numerical viscosity. None
+    without stats.nc or a surface. `case` and `summary`, where the caller has them, save
+    reading case.toml and summary.json again."""
+    run = Path(run)
+    nc = run / "stats.nc"
+    if not nc.exists():
+        return None
+    import xarray as xr
+
+    case = case if case is not None else Case.from_toml(run / "case.toml")
+    s = summary if summary is not None else json.loads((run / "summary.json").read_text())
+    H = run_surface(case, s)
+    U, drift = s.get("depth_averaged_velocity_ms"), s.get("depth_averaged_velocity_drift_pct_per_s")
+    if not math.isfinite(H) or U is None:
+        return None
+    accel = U * drift / 100.0 if drift is not None and math.isfinite(drift) else 0.0
+    rho = case["fluid.density"]
+    with xr.open_dataset(nc) as ds:
+        y = ds.y.values
+        u, v = ds.u.values, ds.v.values
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # rows with no fluid (inside the bed, above the surface)
+            dispersive = -rho * np.mean((u - np.nanmean(u, axis=1, keepdims=True)) * (v - np.nanmean(v, axis=1, keepdims=True)), axis=1)
+        out = {"y_m": y, "closure_pa": ds.tau_profile.values, "resolved_pa": -rho * ds.uv_cov_profile.values, "dispersive_pa": dispersive,
+               "shear_rate_s": np.gradient(ds.u_profile.values, y)}
+    out["need_pa"] = rho * (case["domain.gravity"] * math.sin(math.atan(case["domain.slope"])) - accel) * (H - y)
+    out["rest_pa"] = out["need_pa"] - out["closure_pa"] - out["resolved_pa"] - out["dispersive_pa"]
+    out["surface_m"], out["acceleration_ms2"] = H, accel
+    return out
+
+
+def stress_shares(run: str | Path, case: Case | None = None, summary: dict[str, Any] | None = None) -> dict[str, float] | None:
+    """`stress_budget` over the flow above the bed (h_d + 2Δx < y < H − 2Δx, clear of the
+    roughness tops and of the surface): each carrier's share of the needed stress, %
+    (closure, resolved, dispersive, rest), the integrals of the profiles over those heights,
+    and the rest's viscosity there, Σ rest / (ρ Σ ∂ū/∂y), m²/s (`numerical_viscosity_m2s`)."""
+    case = case if case is not None else Case.from_toml(Path(run) / "case.toml")
+    b = stress_budget(run, case, summary)
+    if b is None:
+        return None
+    dx, y = case["numerics.dx"], b["y_m"]
+    sel = (y > case.roughness_top + 2 * dx) & (y < b["surface_m"] - 2 * dx)
+    sel &= np.isfinite(b["closure_pa"]) & np.isfinite(b["resolved_pa"]) & np.isfinite(b["dispersive_pa"])
+    need = float(np.sum(b["need_pa"][sel]))
+    if sel.sum() < 3 or need <= 0:
+        return None
+    out = {k: 100 * float(np.sum(b[f"{k}_pa"][sel])) / need for k in ("closure", "resolved", "dispersive", "rest")}
+    out["numerical_viscosity_m2s"] = float(np.sum(b["rest_pa"][sel]) / (case["fluid.density"] * np.sum(b["shear_rate_s"][sel])))
+    return out
+
+
+# Fig. 17's middle separation: the gauge pairs 30 mm apart (the paper's SPH used 0-60 mm).
+FIG17_SEPARATION_M = 0.03
+
+
 def bed_model_row(run: str | Path) -> dict[str, Any]:
     """condition_row and what the bed comparison adds: the bed model, the resolved and
     modelled intensities against Nezu & Nakagawa over 0.2 < y/H < 0.8 (the mean ratio, 1 is
-    agreement; y and H as Fig. 14), the surface PDF's skewness and kurtosis, and the
-    celerity of the surface patterns with its fit (analysis.celerity_fit, as Fig. 16)."""
+    agreement; y and H as Fig. 14), the surface PDF's skewness and kurtosis, the celerity of
+    the surface patterns with its fit (analysis.celerity_fit, as Fig. 16), and Fig. 17's
+    extreme at 30 mm (analysis.correlation_extreme) with its spatial lag U τ over the
+    separation (1 is a pattern carried at U)."""
     run = Path(run)
     case, s, prof = _read_run(run)
     row = _condition_row(run, case, s, prof)
     _, H, u_star = flow_scales(case, s)
     row["bed"] = case["bed.model"] + (f" ({case['bed.section']})" if case["bed.model"] == "resolved" else "")
     row["u_star_ms"] = u_star
+    row["stress_shares_pct"] = stress_shares(run, case, s)
     for kind, suffix in (("resolved", ""), ("modelled", "_modelled")):
         for comp in ("u", "v"):
             col = f"{comp}_rms{suffix}_ms"
             row[f"{comp}_rms_{kind}_nn"] = an.outer_intensity_ratio(prof["y_m"], prof[col], u_star, H, comp) if prof is not None and col in prof else None
-    row.update(skewness=None, kurtosis=None, celerity_ms=None, celerity_peak_to_baseline=None, celerity_verdict="no gauge samples")
+    row.update(skewness=None, kurtosis=None, celerity_ms=None, celerity_peak_to_baseline=None, celerity_verdict="no gauge samples",
+               r30_extreme=None, r30_lag_over_separation=None)
     nc = run / "surface.nc"
     if nc.exists():
         import xarray as xr
@@ -191,11 +260,23 @@ def bed_model_row(run: str | Path) -> dict[str, Any]:
         with xr.open_dataset(nc) as sf:
             if sf.sizes["time"] >= 10:
                 e, x, t = sf.elevation.values, sf.x.values, sf.time.values
+                dt = float(np.median(np.diff(t)))
                 st = an.surface_statistics(e)
-                fit = an.celerity_fit(e, x, float(np.median(np.diff(t))))
+                fit = an.celerity_fit(e, x, dt)
                 row.update(skewness=st["skewness"], kurtosis=st["kurtosis"], celerity_ms=fit["celerity_ms"],
                            celerity_peak_to_baseline=fit["peak_to_baseline"], celerity_verdict=fit["verdict"])
+                ext = an.correlation_extreme(e, x, dt, FIG17_SEPARATION_M)
+                if ext["r_extreme"] is not None:
+                    row["r30_extreme"] = ext["r_extreme"]
+                    if row["sph_u_ms"]:
+                        row["r30_lag_over_separation"] = row["sph_u_ms"] * ext["lag_s"] / ext["separation_m"]
     return row
+
+
+def _shares(sh: dict[str, float] | None) -> str:
+    if sh is None:
+        return "–"
+    return f"{sh['closure']:.0f} / {sh['resolved'] + sh['dispersive']:.0f} / {sh['rest']:.0f} ({sh['numerical_viscosity_m2s'] * 1e6:.0f})"
 
 
 def bed_models_markdown(rows: list[dict[str, Any]]) -> str:
@@ -204,7 +285,7 @@ def bed_models_markdown(rows: list[dict[str, Any]]) -> str:
     and the PDF's shape against Table 2, the surface patterns' celerity against U, wall time."""
     head = ("| case | bed | closure | Δx mm | window s | wall s | U ± 95 %, m/s | vs Table 1 | drift %/s | MSEP % | k_s fit (T1), mm "
             "| u_rms / N&N: resolved (modelled) | v_rms / N&N: resolved (modelled) | σ SPH (still), mm | σ Table 2, mm | skew, kurt "
-            "| celerity, m/s (peak/baseline) |")
+            "| celerity, m/s (peak/baseline) | Fig. 17, 30 mm: R extreme (U τ / 30 mm) | stress above the tops, %: closure / resolved / numerical (its ν, mm²/s) |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in rows:
         ci = f" ± {r['sph_u_ci_ms']:.4f}" if r.get("sph_u_ci_ms") is not None else ""
@@ -216,7 +297,8 @@ def bed_models_markdown(rows: list[dict[str, Any]]) -> str:
             f"| {_f(r['msep_pct'], '.1f')} | {_f(r['fitted_ks_mm'], '.1f')} ({r['table1_ks_mm']:.0f}) "
             f"| {_f(r['u_rms_resolved_nn'], '.3f')} ({_f(r['u_rms_modelled_nn'], '.2f')}) | {_f(r['v_rms_resolved_nn'], '.3f')} ({_f(r['v_rms_modelled_nn'], '.2f')}) "
             f"| {_f(r['sph_sigma_mm'], '.3f')} ({_f(r['still_sigma_mm'], '.3f')}) | {_f(r['measured_sigma_mm'], '.2f')} "
-            f"| {_f(r['skewness'], '+.2f')}, {_f(r['kurtosis'], '.2f')} | {cel} |"
+            f"| {_f(r['skewness'], '+.2f')}, {_f(r['kurtosis'], '.2f')} | {cel} "
+            f"| {_f(r['r30_extreme'], '+.2f')} ({_f(r['r30_lag_over_separation'], '+.2f')}) | {_shares(r['stress_shares_pct'])} |"
         )
     return "\n".join(lines) + "\n"
 

@@ -99,6 +99,20 @@ def test_celerity_of_a_travelling_pattern_with_trend_and_noise():
     assert fit["peak_to_baseline"] > 5 and fit["r2"] > 0.95
 
 
+def test_correlation_extreme_of_a_travelling_pattern_sits_at_the_separation():
+    """Fig. 17's extreme for the pattern at 0.3 m/s under trend and noise: at 30 mm the
+    gauges' correlation peaks at τ = 0.03 / 0.3 = 0.1 s (within one 0.02-s sample, so U τ
+    lies within 20 % of the separation), with R close to the pattern's share of the
+    variance, 0.1² / (0.1² + 0.05²) = 0.8."""
+    t, x, e, dt = synthetic_gauges(np.random.default_rng(4), trend=1e-5, noise=5e-5)
+    ext = an.correlation_extreme(e, x, dt, 0.03)
+    assert ext["separation_m"] == pytest.approx(0.03, abs=1e-12)
+    assert abs(ext["lag_s"] - 0.1) <= dt + 1e-12
+    assert ext["r_extreme"] == pytest.approx(0.8, abs=0.1)
+    flat = an.correlation_extreme(np.full_like(e, 0.05), x, dt, 0.03)
+    assert flat["r_extreme"] is None and flat["lag_s"] is None
+
+
 def test_no_celerity_without_a_travelling_pattern():
     """White noise on a trend (what the lattice and the expansion give without waves), and a
     surface that rises and falls as one (zero-lag correlation at every separation): both are

@@ -69,9 +69,12 @@ def test_report_renders_every_figure(tiny_run):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
     assert "Depth-averaged velocity" in page and "0.28" in page  # the measured U beside the run's
     # the first lines: U with its interval and drift beside Table 1 and the column model, the
-    # steady test, the depth likewise, σ against its still-water floor, the celerity or why not
+    # steady test, the depth likewise, σ against its still-water floor, the celerity or why not,
+    # and who carries the stress above the bed (shares that add to 100 %, within rounding)
     head = page[page.index('<ul class="headline">'):page.index("</ul>")]
-    u_line, steady, depth, sigma, celerity = re.findall(r"<li>(.*?)</li>", head)
+    u_line, steady, depth, sigma, celerity, stress = re.findall(r"<li>(.*?)</li>", head)
+    shares = [int(v) for v in re.findall(r"(-?\d+) %", stress)]
+    assert len(shares) == 4 and abs(sum(shares) - 100) <= 2 and "closure" in stress and "numerical" in stress, stress
     assert re.search(r"U = 0\.\d{4} ± 0\.\d{4} m/s", u_line) and "Table 1" in u_line and "column model" in u_line and "drift" in u_line, u_line
     assert steady.startswith("Steady test"), steady
     assert re.search(r"h_w above the datum = \d+\.\d\d (± \d\.\d\d )?mm", depth) and "measured 39 mm" in depth, depth

@@ -76,3 +76,49 @@ def test_bed_models_markdown_has_a_line_per_run(runs):
     assert lines[0].count("|") == lines[1].count("|") == lines[2].count("|")
     assert "| resolved (centreline) | mixing-length | 3 |" in lines[3]
     assert f"{rows[0]['sph_u_ms']:.4f}" in lines[2]
+
+
+def test_stress_budget_splits_the_needed_stress_into_its_carriers(runs, tmp_path):
+    """The budget of a run folder whose stats.nc holds known fields: u = ū(y) + A sin kx,
+    v = B sin kx over the flume (a dispersive stress −ρ A B / 2), ⟨u′v′⟩ = −c (a resolved
+    stress ρ c), τ = τ₀; with the window's drift the needed stress is ρ (g sin θ − a)(H − y),
+    and the rest is what the three leave. The shares integrate these over the flow above the
+    tops, and the rest over ρ ∂ū/∂y (0.5 s⁻¹ here) is its viscosity."""
+    import shutil
+
+    import xarray as xr
+
+    from flumesph.validation import run_surface, stress_budget, stress_shares
+
+    d = tmp_path / "run"
+    shutil.copytree(runs["drag"], d)
+    s = json.loads((d / "summary.json").read_text())
+    s.update(depth_averaged_velocity_ms=0.3, depth_averaged_velocity_drift_pct_per_s=2.0)  # a = 0.006 m/s²
+    (d / "summary.json").write_text(json.dumps(s))
+    with xr.open_dataset(d / "stats.nc") as ds:
+        ds = ds.load()
+    y, x = ds.y.values, ds.x.values
+    A, B, c, tau0 = 0.02, 0.01, 3e-4, 0.4
+    wave = np.sin(2 * np.pi * x / (x[-1] - x[0] + (x[1] - x[0])))[None, :]
+    ds["u"] = (("y", "x"), 0.1 + 0.5 * y[:, None] + A * wave)
+    ds["v"] = (("y", "x"), B * wave + 0 * y[:, None])
+    ds["u_profile"] = (("y",), 0.1 + 0.5 * y)  # ∂ū/∂y = 0.5 s⁻¹
+    ds["uv_cov_profile"] = (("y",), np.full(len(y), -c))
+    ds["tau_profile"] = (("y",), np.full(len(y), tau0))
+    ds.to_netcdf(d / "stats.nc")
+    case = Case.from_toml(d / "case.toml")
+    b = stress_budget(d)
+    H = run_surface(case, s)
+    need = 1000.0 * (9.81 * np.sin(np.arctan(case["domain.slope"])) - 0.006) * (H - y)
+    assert b["acceleration_ms2"] == pytest.approx(0.006, rel=1e-12)
+    assert np.allclose(b["need_pa"], need, rtol=1e-12)
+    assert np.allclose(b["resolved_pa"], 1000.0 * c) and np.allclose(b["closure_pa"], tau0)
+    assert np.allclose(b["dispersive_pa"], -1000.0 * A * B * np.mean(wave**2), rtol=1e-9)
+    assert np.allclose(b["rest_pa"], need - tau0 - 1000.0 * c - b["dispersive_pa"], rtol=1e-12)
+    sh = stress_shares(d)
+    assert sum(sh[k] for k in ("closure", "resolved", "dispersive", "rest")) == pytest.approx(100.0, rel=1e-9)
+    assert sh["resolved"] > 0 and sh["dispersive"] < 0
+    assert np.allclose(b["shear_rate_s"], 0.5, rtol=1e-9)
+    top, dx = case.roughness_top, case["numerics.dx"]
+    sel = (y > top + 2 * dx) & (y < H - 2 * dx) & np.isfinite(b["dispersive_pa"])
+    assert sh["numerical_viscosity_m2s"] == pytest.approx(np.mean(b["rest_pa"][sel]) / (1000.0 * 0.5), rel=1e-9)
