@@ -55,3 +55,44 @@ def test_a_resolved_bed_run_writes_its_report_with_the_spheres_drawn(tmp_path):
     Simulation(case, out=tmp_path / "r").run()
     page = write_report(tmp_path / "r").read_text()
     assert "fig09_contours.png" in page and "fig11_shear_contours.png" in page
+
+
+def test_still_water_with_the_hydrostatic_split_stays_still():
+    """numerics.hydrostatic_split (forces/hydrostatic.rs): the pair term sees P − ρ₀g(H − y)
+    and the hydrostatic force is added exactly, so still water laid out hydrostatic has
+    next to nothing left to move it: no particle lost, the pressure hydrostatic, and the
+    particles much stiller than with the whole pressure in the pair term (its DBC walls
+    compress to carry the weight). Measured at 0.5 s, 3 mm: the fastest particle 0.6 mm/s and the pressure 0.01 % ± 0.005 % of ρ₀gH
+    off hydrostatic split, 12 mm/s and 0.65 % ± 0.6 % whole."""
+    speeds = {}
+    for split in (True, False):
+        case = still("centreline", **{"numerics.hydrostatic_split": split})
+        sim = Simulation(case)
+        n0 = sim.n_fluid
+        sim.advance_to(0.5)
+        p = sim.particles()
+        f = ~p["is_wall"].astype(bool)
+        assert sim.n_fluid == n0
+        H, y, pr = case["domain.depth"], p["y"][f], p["p"][f]
+        away = (y > 0.01 + 3 * case.h) & (y < H - 2 * case.h)
+        d = (pr[away] - 1000.0 * 9.81 * (H - y[away])) / (1000.0 * 9.81 * H)
+        assert abs(d.mean()) < 0.02 and d.std() < 0.02, (split, d.mean(), d.std())
+        speeds[split] = np.hypot(p["u"][f], p["v"][f]).max()
+    assert speeds[True] < 0.005 and speeds[True] < 0.25 * speeds[False], speeds
+
+
+def test_a_split_run_resumes_to_the_same_bits():
+    """The split's H is the laid-out surface, part of the stored configuration: a state saved
+    mid-run and loaded into a fresh solver carries on to the same bits as the run that went
+    straight through (flowing water, so the pair term's P − P_h is not zero)."""
+    case = still("centreline", **{"numerics.hydrostatic_split": True, "domain.slope": 0.004, "initial.velocity": 0.2})
+    straight = Simulation(case)
+    straight.advance_to(0.02)
+    state = straight.state_dict()
+    straight.advance_to(0.04)
+    resumed = Simulation(case)
+    resumed.load_state_dict(state)
+    resumed.advance_to(0.04)
+    a, b = straight.particles(), resumed.particles()
+    for k in ("x", "y", "u", "v", "rho", "p"):
+        assert np.array_equal(a[k], b[k]), k
