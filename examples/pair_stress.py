@@ -12,8 +12,7 @@ lean along the shear and the pressure term carries a shear stress of its own. Th
 laminar term is summed the same way. The pressure term is also split: P = P̄ + P′ with P̄
 the mean of the fluid particles' P in the particle's Δx-high band (the hydrostatic part);
 the share of P̄ is what a pressure gradient exact for a uniform pressure would not carry.
-With numerics.hydrostatic_split the pair term's pressure is P − P_h (H the laid-out
-surface, domain.depth), as the solver's. Averages over the run's last snapshots (Wendland C2 kernel; the tensile correction, off for
+Averages over the run's last snapshots (Wendland C2 kernel; the tensile correction, off for
 it, is left out).
 
     python examples/pair_stress.py RUN_DIR [N_SNAPSHOTS]   (default: the last 8)
@@ -44,15 +43,11 @@ if budget is None or not files:
 top, surface = case.roughness_top, budget["surface_m"]
 levels = np.arange(top + 2 * h, surface - 2 * h, 5e-3)
 alpha = 7.0 / (4.0 * np.pi * h * h)  # Wendland C2 in 2D, support 2h
-# numerics.hydrostatic_split: ρ₀ g cosθ of the hydrostatic part the pair term leaves out (0: none)
-split = case["fluid.density"] * case["domain.gravity"] * np.cos(np.arctan(case["domain.slope"])) if case["numerics.hydrostatic_split"] else 0.0
 pressure, laminar, banded = (np.zeros((len(files), len(levels))) for _ in range(3))
 for k, f in enumerate(files):
     s = read_vtp(Path(f))
     x, y = s["points"][:, 0] % L, s["points"][:, 1]
     P, rho, m, u = s["p"], s["rho"], s["mass"], s["velocity"][:, 0]
-    if split:  # the pair term's pressure: P less ρ₀ g cosθ (H − y)⁺ (its force has no x part)
-        P = P - split * np.clip(case["domain.depth"] - y, 0.0, None)
     fluid = s["is_wall"] == 0
     band = np.floor((y - y.min()) / dx).astype(int)
     mean_p = np.bincount(band[fluid], weights=P[fluid], minlength=band.max() + 1) / np.maximum(np.bincount(band[fluid], minlength=band.max() + 1), 1)

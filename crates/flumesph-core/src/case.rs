@@ -77,8 +77,6 @@ pub struct Numerics {
     pub xsph_epsilon: Real,
     pub shifting: Real,
     pub shifting_continuity: bool,
-    #[serde(default)]
-    pub hydrostatic_split: bool,
     pub shifting_surface: Real,
     pub viscosity: ViscosityKind,
     pub artificial_alpha: Real,
@@ -239,8 +237,6 @@ impl Case {
             shifting: n.shifting,
             shifting_surface: n.shifting_surface,
             shifting_continuity: n.shifting_continuity,
-            hydrostatic_split: n.hydrostatic_split,
-            hydrostatic_surface: None,
             wall_offset: n.wall_offset,
             density_filter: n.density_filter,
             filter_interval: n.filter_interval,

@@ -120,7 +120,7 @@ fn digest(bytes: &[u8]) -> u64 {
 /// Formats 02-04: the configuration fields added after their checkpoints were first written,
 /// each with its neutral value, left out of the digested text at that value. Format 05 needs
 /// no such list.
-const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None"), ("origin", "0.0"), ("hydrostatic_split", "false"), ("hydrostatic_surface", "None")];
+const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None"), ("origin", "0.0")];
 
 /// The digested text: the configuration's Debug text with the thread settings normalised and
 /// the `ADDED_FIELDS` that hold their neutral value removed.

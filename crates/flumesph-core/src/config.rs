@@ -245,16 +245,6 @@ pub struct SolverConfig {
     /// shift's velocity correction is then off (shifting.rs). No effect when `shifting` = 0.
     #[serde(default)]
     pub shifting_continuity: bool,
-    /// The pair term's pressure is P − P_h(y), P_h = ρ₀ g cosθ (H − y)⁺ the hydrostatic
-    /// pressure below the laid-out surface H (`hydrostatic_surface`), and −∇P_h/ρ =
-    /// ρ₀ g cosθ/ρ (below H) is added exactly: a uniform or hydrostatic pressure then puts no
-    /// force and no shear stress on a disordered arrangement (forces/hydrostatic.rs).
-    #[serde(default)]
-    pub hydrostatic_split: bool,
-    /// H of `hydrostatic_split`, m above the flume bed (set by `Solver::from_geometry`: the
-    /// laid-out fluid surface).
-    #[serde(default)]
-    pub hydrostatic_surface: Option<Real>,
     /// Depth of the first wall layer below the wall line, in Δx (geometry.rs; flume and
     /// channel). 0: on the line (SPHysics). 0.25: the top layer's strip ends at the line.
     #[serde(default)]
@@ -339,8 +329,6 @@ impl SolverConfig {
             shifting: 0.0,
             shifting_surface: 1.9,
             shifting_continuity: false,
-            hydrostatic_split: false,
-            hydrostatic_surface: None,
             wall_offset: 0.0,
             density_filter: FilterKind::None,
             filter_interval: 30,
@@ -433,12 +421,6 @@ impl SolverConfig {
             return Err(CoreError::config(
                 "numerics.neighbour_skin",
                 "must be in [0, 1]",
-            ));
-        }
-        if self.hydrostatic_split && !self.hydrostatic_surface.is_some_and(Real::is_finite) {
-            return Err(CoreError::config(
-                "numerics.hydrostatic_split",
-                "needs the laid-out surface H of the hydrostatic pressure, which Solver::from_geometry sets (particles given directly have none): use false",
             ));
         }
         if self.boundary != BoundaryKind::Dynamic && self.wall_planes.is_none() {

@@ -165,5 +165,5 @@ pub(super) fn fluid_particle<F: Columns<L>, const L: usize, K: Shape, const TENS
             lane_terms::<F, L, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, EXTRAS>(&centre, &blk, k, geo, &mut acc);
         }
     }
-    acc.finish(p, a.y, a.rho, a.u, a.v)
+    acc.finish(p, a.y, a.u, a.v)
 }

@@ -75,8 +75,7 @@ fn split(x: Real) -> (f32, f32) {
 
 /// Fills the mixed data from the state (P already from the EOS); the shift velocities only
 /// where the continuity equation reads them (`shift_rho`).
-pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData, params: &PairParams) {
-    let (shift_rho, hydro) = (params.shift_rho(), params.hydrostatic);
+pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData, shift_rho: bool) {
     let n = particles.len();
     data.recs.resize(n, Packed32::default());
     data.exact.resize(n, [0.0; 4]);
@@ -87,7 +86,7 @@ pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData, params: &Pai
     data.recs.par_iter_mut().zip(data.exact.par_iter_mut()).enumerate().for_each(|(i, (d, e))| {
         let rho = particles.rho[i];
         let inv_rho2 = 1.0 / (rho * rho);
-        let p_rho2 = super::hydrostatic::pair_pressure(hydro, particles.p[i], particles.y[i], particles.kind[i] == ParticleKind::Wall) * inv_rho2;
+        let p_rho2 = particles.p[i] * inv_rho2;
         let (xh, xl) = split(particles.x[i]);
         let (yh, yl) = split(particles.y[i]);
         let fluid = if particles.kind[i] == ParticleKind::Fluid { 1.0 } else { 0.0 };
@@ -257,7 +256,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
         }
     }
     let e = &data.exact[a];
-    acc.finish(p, e[1], p.rho0 + af[RHO] as Real, e[2], e[3])
+    acc.finish(p, e[1], e[2], e[3])
 }
 
 /// The 16 fields of 16 records as 16 vectors of 16 lanes: one aligned 512-bit load per
@@ -409,7 +408,7 @@ fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL:
         lane_terms::<W, 1, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, true>(&centre, &blk, 0, geo, &mut acc);
     }
     let e = &data.exact[a];
-    acc.finish(p, e[1], p.rho0 + af[RHO] as Real, e[2], e[3])
+    acc.finish(p, e[1], e[2], e[3])
 }
 
 /// The 8-lane AVX2 loop for the configured terms (what `fluid_fn` picks with AVX2 and FMA

@@ -13,7 +13,6 @@
 //! Gather form: each particle sums over its own list, so every pair is evaluated from
 //! both sides. The pair terms are antisymmetric by construction (same expression with
 //! a ↔ b and r_ab → −r_ab), which is what conserves momentum.
-pub mod hydrostatic;
 pub mod mixed;
 mod f64_loop;
 mod pair;
@@ -29,7 +28,6 @@ use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
 use crate::diffusion::molteni_colagrossi_2009;
 use crate::{bed, tensile, Real};
-pub use hydrostatic::Hydrostatic;
 
 /// What the neighbour side of a pair needs, packed so one gather loads it all.
 /// The first eight fields (one 64-byte cache line with the alignment) are all that the
@@ -61,15 +59,14 @@ pub struct NeighbourData {
     pub sv: Real,
 }
 
-/// Fills the packed neighbour data from the state (P already from the EOS; the pair term's
-/// pressure less its hydrostatic part with `split`, `hydrostatic.rs`).
-pub fn pack(particles: &Particles, eos: &Eos, data: &mut Vec<NeighbourData>, split: Option<Hydrostatic>) {
+/// Fills the packed neighbour data from the state (P already from the EOS).
+pub fn pack(particles: &Particles, eos: &Eos, data: &mut Vec<NeighbourData>) {
     let n = particles.len();
     data.resize(n, NeighbourData::default());
     data.par_iter_mut().enumerate().for_each(|(i, d)| {
         let rho = particles.rho[i];
         let inv_rho2 = 1.0 / (rho * rho);
-        let p_rho2 = hydrostatic::pair_pressure(split, particles.p[i], particles.y[i], particles.kind[i] == ParticleKind::Wall) * inv_rho2;
+        let p_rho2 = particles.p[i] * inv_rho2;
         *d = NeighbourData {
             x: particles.x[i],
             y: particles.y[i],
@@ -126,8 +123,6 @@ pub struct PairParams {
     /// only: in the periodic flume the streamwise component drives the flow without a
     /// pressure gradient), 0 (Molteni).
     pub diffusion_hyd: Real,
-    /// numerics.hydrostatic_split (hydrostatic.rs; None: off).
-    pub hydrostatic: Option<Hydrostatic>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -187,7 +182,6 @@ impl PairParams {
             rho0: config.rho0,
             diffusion,
             diffusion_hyd,
-            hydrostatic: Hydrostatic::new(config.hydrostatic_split, config.rho0, config.gravity[1], config.hydrostatic_surface),
         }
     }
 }

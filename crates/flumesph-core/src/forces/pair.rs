@@ -135,10 +135,9 @@ impl<F: Lane, const L: usize> Acc<F, L> {
         Acc { ax: z, ay: z, drho: z, g: [z; 4], div_r: z, mu_max: z, xs_u: z, xs_v: z, gc: [z; 2] }
     }
 
-    /// The lanes summed (in f64) into the rates of particle a at y_a, of density ρ_a and
-    /// velocity (u_a, v_a).
+    /// The lanes summed (in f64) into the rates of particle a at (y_a, u_a, v_a).
     #[inline(always)]
-    pub fn finish(&self, p: &PairParams, ya: Real, rho_a: Real, ua: Real, va: Real) -> Rates {
+    pub fn finish(&self, p: &PairParams, ya: Real, ua: Real, va: Real) -> Rates {
         let sum = |v: &[F; L]| v.iter().map(|x| x.lanes_sum()).sum::<Real>();
         let mut out = Rates {
             ax: sum(&self.ax) + p.gravity[0] + p.body_force[0],
@@ -151,9 +150,6 @@ impl<F: Lane, const L: usize> Acc<F, L> {
             mu_max: self.mu_max.iter().fold(0.0, |m: Real, x| m.max(x.lanes_max())),
             shift: [0.0; 2],
         };
-        if let Some(h) = p.hydrostatic {
-            out.ay += h.support(ya, rho_a);
-        }
         if let Some(d) = p.drag {
             out.ax += bed::drag::acceleration(ya, ua, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
         }

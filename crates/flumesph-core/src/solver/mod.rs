@@ -99,7 +99,6 @@ impl Solver {
         config.wall_planes = layout.wall_planes;
         // None where the rows are Δx apart, so checkpoints written before the field resume.
         config.row_spacing = (layout.row_spacing != config.dx).then_some(layout.row_spacing);
-        config.hydrostatic_surface = config.hydrostatic_split.then_some(layout.surface);
         Self::new(config, layout.particles)
     }
 
@@ -266,9 +265,9 @@ impl Solver {
         }
         let mixed = self.config.precision == Precision::Mixed;
         if mixed {
-            forces::mixed::pack(&self.particles, &self.eos, &mut self.data32, &self.params);
+            forces::mixed::pack(&self.particles, &self.eos, &mut self.data32, self.params.shift_rho());
         } else {
-            forces::pack(&self.particles, &self.eos, &mut self.data, self.params.hydrostatic);
+            forces::pack(&self.particles, &self.eos, &mut self.data);
         }
         // The pair loop on the data of the configured precision: one body for both.
         macro_rules! with_pair_data {
@@ -446,7 +445,7 @@ impl Solver {
 
     fn apply_filter(&mut self) {
         let t = Instant::now();
-        forces::pack(&self.particles, &self.eos, &mut self.data, self.params.hydrostatic);
+        forces::pack(&self.particles, &self.eos, &mut self.data);
         let fallbacks = filter::apply(
             self.config.density_filter,
             &self.params,

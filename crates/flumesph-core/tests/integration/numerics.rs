@@ -28,7 +28,7 @@ fn the_f64_vector_loop_gives_the_portable_loops_bits() {
         for periodic in [false, true] {
             let (s, p, list, params) = stepped_patch(dx, kind, periodic);
             let mut data = Vec::new();
-            forces::pack(&p, s.eos(), &mut data, params.hydrostatic);
+            forces::pack(&p, s.eos(), &mut data);
             let mut art = params;
             (art.laminar, art.artificial_alpha, art.tensile) = (false, 0.1, true);
             let mut extras = params;
@@ -60,9 +60,9 @@ fn mixed_precision_matches_the_f64_reference() {
         for periodic in [false, true] {
             let (s, p, list, params) = stepped_patch(dx, kind, periodic);
             let mut d64 = Vec::new();
-            forces::pack(&p, s.eos(), &mut d64, params.hydrostatic);
+            forces::pack(&p, s.eos(), &mut d64);
             let mut d32 = forces::mixed::MixedData::default();
-            forces::mixed::pack(&p, s.eos(), &mut d32, &params);
+            forces::mixed::pack(&p, s.eos(), &mut d32, params.shift_rho());
             // As configured (laminar + SPS + diffusion), and with artificial viscosity and
             // the tensile correction in place of the laminar term.
             let mut pa = params;
@@ -140,8 +140,8 @@ fn mixed_precision_matches_the_f64_reference() {
                 }
             }
             let (mut q64, mut q32) = (Vec::new(), forces::mixed::MixedData::default());
-            forces::pack(&q, s.eos(), &mut q64, pc.hydrostatic);
-            forces::mixed::pack(&q, s.eos(), &mut q32, &pc);
+            forces::pack(&q, s.eos(), &mut q64);
+            forces::mixed::pack(&q, s.eos(), &mut q32, pc.shift_rho());
             let (mut c64, mut c32, mut off) = (Vec::new(), Vec::new(), Vec::new());
             forces::evaluate(&pc, &list, &q64[..], &mut c64);
             forces::evaluate(&pc, &list, &q32, &mut c32);
@@ -288,13 +288,13 @@ fn the_shift_in_the_continuity_sum_is_minus_rho_times_its_divergence() {
         let params = PairParams::new(&s.config, *s.kernel());
         assert_eq!(params.shift_continuity, on);
         let mut data = Vec::new();
-        forces::pack(&s.particles, s.eos(), &mut data, params.hydrostatic);
+        forces::pack(&s.particles, s.eos(), &mut data);
         let reference = pair_reference::evaluate(&params, dx, &data);
         let mut list = flumesph_core::neighbours::NeighbourList::default();
         let mut q = s.particles.clone();
         list.rebuild(&mut q, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: None });
         let mut data2 = Vec::new();
-        forces::pack(&q, s.eos(), &mut data2, params.hydrostatic);
+        forces::pack(&q, s.eos(), &mut data2);
         let mut rates = Vec::new();
         forces::evaluate(&params, &list, &data2[..], &mut rates);
         let pos: std::collections::BTreeMap<u32, usize> = s.particles.id.iter().enumerate().map(|(k, &id)| (id, k)).collect();
