@@ -11,6 +11,7 @@
 #   N-resolved-smag   the same with the Smagorinsky closure, from rest at the drag model's
 #                     column U (uniform), statistics from 8 s (it relaxes in ~4 s at 3 mm)
 #   N-...-1mm         the same at Δx = 1 mm
+#   N-...-45s         the same to 45 s, statistics from 25 s (where does U settle?)
 #   reference-runs/defaults.sh start    start (or continue) both queues in the background
 #   reference-runs/defaults.sh stop     SIGTERM the runs (each writes a checkpoint) and copy
 #                                       each run's small outputs and newest checkpoint into
@@ -30,7 +31,7 @@ FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
 QUEUE_A=(1 2 5 8 1-60s 1-resolved-smag 2-resolved-smag 8-resolved-smag 1-resolved)
-QUEUE_B=(3 6 4 7 8-60s 5-resolved-smag 1-resolved-smag-1mm)
+QUEUE_B=(3 6 4 7 8-60s 5-resolved-smag 1-resolved-smag-1mm 1-resolved-smag-45s)
 
 one() {  # one NAME: a run of the list above to its end (resuming where a checkpoint exists)
   local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=${THREADS:-1})
@@ -46,6 +47,7 @@ one() {  # one NAME: a run of the list above to its end (resuming where a checkp
     fi
   fi
   [[ $1 == *-1mm ]] && sets+=(--set numerics.dx=0.001)
+  [[ $1 == *-45s ]] && sets+=(--set time.t_end=45 --set statistics.start=25)
   done_() { finished "$1" && { [[ $name != *-60s ]] || grep -Eq '"t_end_s": (59\.9|[6-9][0-9])' "$1/summary.json"; }; }
   done_ "$dir" || done_ "$KEEP/$name" && return 0
   if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/$name/checkpoint" ]; then
