@@ -31,7 +31,7 @@ FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 RUNS=runs/defaults
 KEEP=reference-runs/defaults
 QUEUE_A=(1 2 5 8 1-60s 1-resolved-smag 2-resolved-smag 8-resolved-smag 1-resolved)
-QUEUE_B=(3 6 4 7 8-60s 5-resolved-smag 1-resolved-smag-1mm 1-resolved-smag-45s)
+QUEUE_B=(3 6 4 7 8-60s 5-resolved-smag 1-resolved-smag-1mm 1-resolved-smag-45s 2-resolved-smag-45s)
 
 one() {  # one NAME: a run of the list above to its end (resuming where a checkpoint exists)
   local name=condition-$1 n=${1%%-*} dir=$RUNS/condition-$1 sets=(--set numerics.threads=${THREADS:-1})
