@@ -5,8 +5,8 @@ resolved bed against the paper's Table 2 (measured, and its SPH) and Table 1, by
     python examples/bed_models_figure.py docs/figures/bed_models.png reference-runs/defaults/condition-{1,2,5,8} \\
         reference-runs/defaults/condition-{1,2,5,8}-resolved-smag ...
 
-Each run is a marker at its condition, one series per bed model, closure and Δx, open where
-its window fails the steady test. Runs not finished are left out (named on stderr).
+Each run is a marker at its condition, one series per bed model, closure and Δx (and late
+window, from 20 s on), open where its window fails the steady test. Runs not finished are left out (named on stderr).
 """
 import sys
 from pathlib import Path
@@ -15,6 +15,8 @@ from flumesph.presets import TABLE2
 from flumesph.report import Run, matplotlib_pyplot
 from flumesph.validation import bed_model_row
 
+# windows starting this late are series of their own (the runs carried on to 45 s)
+LATE_S = 20.0
 path, dirs = Path(sys.argv[1]), sys.argv[2:]
 series: dict[str, list[tuple[int, float, float, bool]]] = {}
 for d in dirs:
@@ -25,6 +27,8 @@ for d in dirs:
     r = bed_model_row(d)
     n = int(r["case"].rsplit("-", 1)[1])
     label = f"{r['bed'].split(' ')[0]}, {r['turbulence']}, Δx {r['dx_mm']:g} mm"
+    if r["window_s"] and r["window_s"][0] >= LATE_S:  # a run carried on past the usual window
+        label += f", window {r['window_s'][0]:g}-{r['window_s'][1]:.0f} s"
     series.setdefault(label, []).append((n, r["sph_sigma_mm"], r["sph_u_error_pct"], bool(r["window_steady"])))
 
 plt = matplotlib_pyplot()
