@@ -15,7 +15,7 @@ from .case import Case
 from .column import solve_case
 from .errors import OutputError
 from .output import read_vtp, write_atomic
-from .validation import flow_scales
+from .validation import bed_stress, flow_scales, stress_budget, stress_shares
 
 
 def matplotlib_pyplot():
@@ -163,8 +163,7 @@ def fig10(run, plt, path):
         return None
     c = run.case
     H = _surface(run)
-    hd = c.roughness_top
-    tau_b = an.bed_shear_stress(c["fluid.density"], c["domain.gravity"], math.sin(math.atan(c["domain.slope"])), H, hd)
+    tau_b, hd = bed_stress(c, H)
     if tau_b <= 0:
         return None
     fig, ax = plt.subplots(figsize=(4.5, 5))
@@ -173,13 +172,11 @@ def fig10(run, plt, path):
     if other is not None and other.csv("profiles.csv") is not None:
         op = other.csv("profiles.csv")
         ax.plot(op["tau_pa"] / tau_b, op["y_m"] / H, "x", ms=3, color="0.4", label=f"compared: {other.dir.name}")
-    from .validation import stress_budget
-
     b = stress_budget(run.dir, run.case, run.summary)
     if b is not None:  # the carriers the closure's τ leaves out (validation.stress_budget)
         ax.plot((b["resolved_pa"] + b["dispersive_pa"]) / tau_b, b["y_m"] / H, "-", lw=1, label="resolved −ρ⟨u′v′⟩ + dispersive")
         ax.plot(b["rest_pa"] / tau_b, b["y_m"] / H, "--", lw=1, label="rest: numerical (pressure term, sub-kernel)")
-        if abs(b["acceleration_ms2"]) > 0.01 * c["domain.gravity"] * math.sin(math.atan(c["domain.slope"])):
+        if abs(b["acceleration_ms2"]) > 0.01 * c.gravity_vector()[0]:
             above = b["y_m"] >= hd
             ax.plot(b["need_pa"][above] / tau_b, b["y_m"][above] / H, ":", color="k", lw=1, label=f"needed while U changes at {b['acceleration_ms2']:+.4f} m/s²")
     y = np.linspace(hd, H, 20)
@@ -371,8 +368,6 @@ def headline(run: Run) -> list[str]:
             lines.append(f"surface patterns travel at {fit['celerity_ms']:.3f} m/s (correlation peak {fit['peak_to_baseline']:.1f}× its baseline, r² {fit['r2']:.2f} over {fit['separations_used']} separations)")
         else:
             lines.append(f"surface celerity: {fit['verdict']}")
-    from .validation import stress_shares
-
     sh = stress_shares(run.dir, run.case, run.summary)
     if sh is not None:
         lines.append(

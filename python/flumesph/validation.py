@@ -203,7 +203,7 @@ def stress_budget(run: str | Path, case: Case | None = None, summary: dict[str, 
             dispersive = -rho * np.mean((u - np.nanmean(u, axis=1, keepdims=True)) * (v - np.nanmean(v, axis=1, keepdims=True)), axis=1)
         out = {"y_m": y, "closure_pa": ds.tau_profile.values, "resolved_pa": -rho * ds.uv_cov_profile.values, "dispersive_pa": dispersive,
                "shear_rate_s": np.gradient(ds.u_profile.values, y)}
-    out["need_pa"] = rho * (case["domain.gravity"] * math.sin(math.atan(case["domain.slope"])) - accel) * (H - y)
+    out["need_pa"] = rho * (case.gravity_vector()[0] - accel) * (H - y)
     out["rest_pa"] = out["need_pa"] - out["closure_pa"] - out["resolved_pa"] - out["dispersive_pa"]
     out["surface_m"], out["acceleration_ms2"] = H, accel
     return out
