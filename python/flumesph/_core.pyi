@@ -44,5 +44,11 @@ def column_tops(x: npt.NDArray[np.float64], y: npt.NDArray[np.float64], bin_widt
 # The solver configuration a resolved case (Case.to_dict()) determines: h, gravity, sps_delta, ...
 def solver_config(case: dict[str, Any]) -> dict[str, Any]: ...
 
-# The pair loop each numerics.precision runs in this build, e.g. {"f64": "f64, blocks of 4 neighbours", ...}.
+# The pair loop each numerics.precision runs on this CPU (numerics.pair_loop = "auto"),
+# e.g. {"f64": "f64, blocks of 4 neighbours, AVX2 (F64x4)", "mixed": "f32, blocks of 16 neighbours (AVX-512)"}.
 PAIR_LOOPS: dict[str, str]
+# The instruction sets this CPU runs the pair loop for, from the least: ["portable", "avx2", "avx512"].
+CPU_PAIR_LOOPS: list[str]
+# What the pair loop of a precision ("f64", "mixed") runs under numerics.pair_loop = setting;
+# ValueError if this CPU lacks that instruction set.
+def pair_loop(precision: str, setting: str = "auto") -> str: ...

@@ -20,7 +20,7 @@ import statistics
 import time
 from typing import Any
 
-from ._core import PAIR_LOOPS
+from ._core import CPU_PAIR_LOOPS, pair_loop
 from .case import Case
 from .simulation import Simulation
 
@@ -42,7 +42,8 @@ def bench(case: Case, steps: int = 500, threads: tuple[int, ...] = (1, 2), warmu
         "steps": steps,
         "repeats": repeats,
         "precision": case["numerics.precision"],
-        "pair_loop": PAIR_LOOPS[case["numerics.precision"]],
+        "pair_loop": pair_loop(case["numerics.precision"], case["numerics.pair_loop"]),
+        "cpu_pair_loops": CPU_PAIR_LOOPS,
         "integrator": case["numerics.integrator"],
         "boundary": case["numerics.boundary"],
         "density_diffusion": case["numerics.density_diffusion"],

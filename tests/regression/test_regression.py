@@ -7,10 +7,17 @@ alone passes; a changed term fails. Regenerate the stored outputs, after a chang
 is meant to move them, with `pytest tests/regression --regen-regression`, and say why in
 the commit.
 
-The tolerance is 1e-9 of each array's largest magnitude: the same build gives the same
-bits, and another CPU's SIMD width or FMA can move the last bits of a sum, which over
-tens of steps stays many orders below 1e-9; a change of any term moves the fields by far
-more (a 0.1 % change of one coefficient moves the outputs by ~1e-3 of their scale).
+The tolerance is 1e-9 of each array's largest magnitude: one build runs on every x86-64
+CPU and its f64 loops give the same bits on all of them (tests/integration/numerics.rs),
+so only another compiler or libm can move the last bits, which over tens of steps stays
+many orders below 1e-9; a change of any term moves the fields by far more (a 0.1 % change
+of one coefficient moves the outputs by ~1e-3 of their scale).
+
+The mixed precision sums 16 lanes per block with AVX-512 and 8 otherwise, in another
+order, so it has stored outputs per lane width: condition-1-mixed runs the 8-lane loop
+(AVX2, or the portable loop, which gives the same bits) on every CPU, condition-1-mixed-16
+the AVX-512 loop where the CPU has it. `test_the_mixed_lane_widths_agree_to_f32_rounding`
+holds the two together on every CPU, at a tolerance set by f32 rounding (below).
 Variances and covariances are differences of second moments, E[u²] − E[u]², so their
 rounding floor is set by E[u²], not by their own size: they (and the squares of the RMS
 values) are held to 1e-9 of U², U the largest particle speed.
@@ -24,17 +31,22 @@ import pytest
 import xarray as xr
 
 from flumesph import Case, Simulation
+from flumesph._core import CPU_PAIR_LOOPS
 
 DATA = Path(__file__).parent / "data"
 RTOL = 1e-9
 
 SCHEDULES = {"output.timeseries_interval": 2e-4, "statistics.interval": 2e-4, "surface.interval": 2e-4, "output.snapshot_interval": 1e-3}
 
+# The 8-lane mixed loop this CPU runs: AVX2, or the portable one (the same bits).
+EIGHT_LANES = "avx2" if "avx2" in CPU_PAIR_LOOPS else "portable"
+
 CASES = {
     # the validated defaults on a condition, and the paper's scheme one switch away
     "condition-1": ("condition-1", {"numerics.dx": 0.003, "domain.length": 0.06, "time.t_end": 1.5e-3, "statistics.start": 0.0, **SCHEDULES}),
     "condition-1-sphysics": ("condition-1", {"numerics.scheme": "sphysics", "numerics.dx": 0.003, "domain.length": 0.06, "time.t_end": 4e-4, "statistics.start": 0.0, **SCHEDULES}),
-    "condition-1-mixed": ("condition-1", {"numerics.precision": "mixed", "numerics.dx": 0.003, "domain.length": 0.06, "time.t_end": 1.5e-3, "statistics.start": 0.0, **SCHEDULES}),
+    "condition-1-mixed": ("condition-1", {"numerics.precision": "mixed", "numerics.pair_loop": EIGHT_LANES, "numerics.dx": 0.003, "domain.length": 0.06, "time.t_end": 1.5e-3, "statistics.start": 0.0, **SCHEDULES}),
+    "condition-1-mixed-16": ("condition-1", {"numerics.precision": "mixed", "numerics.pair_loop": "avx512", "numerics.dx": 0.003, "domain.length": 0.06, "time.t_end": 1.5e-3, "statistics.start": 0.0, **SCHEDULES}),
     "still-water": ("still-water", {"numerics.dx": 0.004, "domain.length": 0.04, "domain.fluid_blocks": [{"x": [0.0, 0.04], "y": [0.0, 0.03]}], "time.t_end": 1.5e-3, **SCHEDULES}),
     "poiseuille": ("poiseuille", {"time.t_end": 0.02}),
     "incline": ("incline", {"time.t_end": 2e-3, **SCHEDULES}),
@@ -74,6 +86,9 @@ def outputs(out: Path, sim: Simulation) -> dict[str, np.ndarray]:
 
 def run_case(name: str, tmp_path: Path) -> dict[str, np.ndarray]:
     preset, overrides = CASES[name]
+    isa = overrides.get("numerics.pair_loop", "auto")
+    if isa != "auto" and isa not in CPU_PAIR_LOOPS:
+        pytest.skip(f"{name} runs the {isa} pair loop, which this CPU lacks (it has {', '.join(CPU_PAIR_LOOPS)})")
     case = Case.preset(preset).with_overrides({"numerics.threads": 1, **overrides})
     out = tmp_path / name
     sim = Simulation(case, out=out)
@@ -85,15 +100,25 @@ def run_case(name: str, tmp_path: Path) -> dict[str, np.ndarray]:
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_outputs_match_the_stored_ones(name, tmp_path, request):
     got = run_case(name, tmp_path)
-    stored = DATA / f"{name}.npz"
+    path = DATA / f"{name}.npz"
     if request.config.getoption("--regen-regression"):
         DATA.mkdir(exist_ok=True)
-        np.savez_compressed(stored, **{k.replace("/", "|"): v for k, v in got.items()})
-        pytest.skip(f"regenerated {stored.name}")
-    assert stored.exists(), f"no stored outputs for {name}: run pytest tests/regression --regen-regression"
-    with np.load(stored) as f:
-        want = {k.replace("|", "/"): f[k] for k in f.files}
+        np.savez_compressed(path, **{k.replace("/", "|"): v for k, v in got.items()})
+        pytest.skip(f"regenerated {path.name}")
+    assert path.exists(), f"no stored outputs for {name}: run pytest tests/regression --regen-regression"
+    want = stored(name)
     assert sorted(got) == sorted(want), f"outputs added {sorted(set(got) - set(want))}, gone {sorted(set(want) - set(got))}"
+    bad = differences(got, want, RTOL)
+    assert not bad, f"{name}:\n" + "\n".join(bad)
+
+
+def stored(name: str) -> dict[str, np.ndarray]:
+    with np.load(DATA / f"{name}.npz") as f:
+        return {k.replace("|", "/"): f[k] for k in f.files}
+
+
+def differences(got: dict[str, np.ndarray], want: dict[str, np.ndarray], rtol: float) -> list[str]:
+    """The arrays of `got` farther than rtol of their scale from `want`'s, one line each."""
     speed = float(max(np.max(np.abs(want["particles/u"])), np.max(np.abs(want["particles/v"]))))
     bad = []
     for k in sorted(want):
@@ -112,6 +137,25 @@ def test_outputs_match_the_stored_ones(name, tmp_path, request):
         if second_moment:
             scale = max(scale, speed * speed)
         err = float(np.max(np.abs(a[finite] - b[finite]))) if finite.any() else 0.0
-        if err > RTOL * max(scale, math.ulp(1.0)):
-            bad.append(f"{k}: differs by {err:.3g} (scale {scale:.3g})")
-    assert not bad, f"{name}:\n" + "\n".join(bad)
+        if err > rtol * max(scale, math.ulp(1.0)):
+            bad.append(f"{k}: differs by {err:.3g} (scale {scale:.3g}, {err / max(scale, math.ulp(1.0)):.2g} of it)")
+    return bad
+
+
+# The 16- and 8-lane mixed loops differ in the order of their f32 sums: each force
+# evaluation's sums of ~30 terms differ by a few 2⁻²⁴ ≈ 6e-8 of their terms, up to 1.2e-6
+# of a rate's rms measured against f64 (tests/integration/numerics.rs asserts 1e-5 there).
+# Over this case's 34 steps the particle fields measured up to 1.3e-6 of their scale apart
+# (v; pressure 1.3e-7), and the worst output 5e-6: U's 95 % interval, 8e-7 m/s, a
+# difference of fluctuations. Held to 1e-4: 20 times the worst measured, and still 10
+# times below what a 0.1 % change of one term moves (1e-3). Both sides are fixed bits on
+# every CPU (one build), so the margin is for legitimate changes, not for machines.
+MIXED_RTOL = 1e-4
+
+
+def test_the_mixed_lane_widths_agree_to_f32_rounding(tmp_path):
+    got = run_case("condition-1-mixed", tmp_path)
+    want = stored("condition-1-mixed-16")
+    assert sorted(got) == sorted(want)
+    bad = differences(got, want, MIXED_RTOL)
+    assert not bad, "8 lanes against the stored 16-lane outputs:\n" + "\n".join(bad)

@@ -67,6 +67,7 @@ def test_the_sphysics_scheme_resolves_to_the_presets_before_the_scheme_existed()
     for name, old in before.items():
         new = Case.preset(name).with_overrides({"numerics.scheme": "sphysics"}).to_dict()
         assert new["numerics"].pop("scheme") == "sphysics"
+        assert new["numerics"].pop("pair_loop") == "auto"
         # fields added since hold their defaults, which change nothing of the run
         assert new["statistics"].pop("drift_tolerance") == 0.005
         assert (new["bed"].pop("model"), new["bed"].pop("section")) == ("drag", "centreline")

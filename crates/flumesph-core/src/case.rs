@@ -93,6 +93,13 @@ pub struct Numerics {
     pub adaptive_threads: bool,
     pub threads: usize,
     pub precision: Precision,
+    /// "auto", or an instruction set of cpu::Isa.
+    #[serde(default = "auto")]
+    pub pair_loop: String,
+}
+
+fn auto() -> String {
+    "auto".into()
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -257,6 +264,7 @@ impl Case {
             threads: n.threads,
             adaptive_threads: n.adaptive_threads,
             precision: n.precision,
+            pair_loop: crate::cpu::Isa::from_name(&n.pair_loop),
         }
     }
 }

@@ -120,7 +120,7 @@ fn digest(bytes: &[u8]) -> u64 {
 /// Formats 02-04: the configuration fields added after their checkpoints were first written,
 /// each with its neutral value, left out of the digested text at that value. Format 05 needs
 /// no such list.
-const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None"), ("origin", "0.0")];
+const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None"), ("origin", "0.0"), ("pair_loop", "None")];
 
 /// The digested text: the configuration's Debug text with the thread settings normalised and
 /// the `ADDED_FIELDS` that hold their neutral value removed.
@@ -129,8 +129,9 @@ fn config_text(config: &crate::config::SolverConfig) -> String {
     // (not always correctly rounded) float parser: parse the shortest decimal form the same way.
     let json = serde_json::to_string(config).expect("a SolverConfig serialises");
     let mut c: SolverConfig = serde_json::from_str(&json).expect("a SolverConfig reads back");
-    c.threads = 0; // the thread count may change between save and restore
+    c.threads = 0; // the thread count and the pair loop may change between save and restore
     c.adaptive_threads = true;
+    c.pair_loop = None;
     // Debug prints every float in its shortest round-trip form, so equal configs give equal text.
     // the fields removed since, at the value they always held
     let mut text = format!("{c:?}").replacen(", total_depth: ", ", datum: 0.0, total_depth: ", 1);
@@ -151,6 +152,7 @@ fn stored_config(config: &SolverConfig) -> serde_json::Value {
     let mut c = config.clone();
     c.threads = 0;
     c.adaptive_threads = true;
+    c.pair_loop = None;
     serde_json::to_value(&c).expect("a SolverConfig serialises")
 }
 

@@ -292,6 +292,10 @@ pub struct SolverConfig {
     /// (see threads.rs); the results are the same bits either way.
     #[serde(default = "default_true")]
     pub adaptive_threads: bool,
+    /// The instruction set the pair loop is compiled for (cpu.rs); None: this CPU's best.
+    /// Like the thread count, it may change between a checkpoint and its resume.
+    #[serde(default)]
+    pub pair_loop: Option<crate::cpu::Isa>,
     /// Arithmetic of the pair loop.
     #[serde(default)]
     pub precision: Precision,
@@ -348,6 +352,7 @@ impl SolverConfig {
             neighbour_skin: 0.05,
             threads: 0,
             adaptive_threads: true,
+            pair_loop: None,
             precision: Precision::F64,
         }
     }
@@ -359,6 +364,7 @@ impl SolverConfig {
 
     /// Checks the invariants the core relies on.
     pub fn check(&self) -> Result<(), CoreError> {
+        crate::cpu::Isa::resolve(self.pair_loop)?;
         let positive = [
             ("numerics.dx", self.dx),
             ("numerics.h", self.h),

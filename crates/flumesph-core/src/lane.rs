@@ -84,7 +84,7 @@ lane!(f32);
 /// The register type of a vector `Lane` (`x16`, `x8`) and its plain arithmetic: the
 /// struct, `Default`, `splat`, + − × ÷ and the compound assignments, each one intrinsic.
 /// The `Lane` methods, which differ between the widths, are written out per type.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[cfg(target_arch = "x86_64")]
 macro_rules! vector_ops {
     ($name:ident, $reg:ty, $scalar:ty, $set1:ident, $add:ident, $sub:ident, $mul:ident, $div:ident) => {
         #[derive(Clone, Copy, Debug)]
@@ -101,8 +101,8 @@ macro_rules! vector_ops {
         impl $name {
             #[inline(always)]
             pub fn splat(x: $scalar) -> Self {
-                // SAFETY: the enclosing module's cfg enables the intrinsic's target feature;
-                // it only writes a register.
+                // SAFETY: only run inside the pair loops compiled for the register's
+                // instruction set (see the module's SAFETY note); it only writes a register.
                 $name(unsafe { $set1(x) })
             }
         }
@@ -141,16 +141,22 @@ macro_rules! vector_ops {
 /// has AVX-512 (`forces::mixed`), so that one "lane" of the generic pair arithmetic is a
 /// whole block of 16 neighbours, written as vector instructions rather than left to the
 /// compiler's vectoriser.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-pub mod x16 {
+///
+/// SAFETY of the vector modules: the build targets the x86-64 baseline, so these types'
+/// methods (all `#[inline(always)]`) may only run inlined into a function compiled with
+/// `#[target_feature(enable = …)]` for their instruction set, which is only called where
+/// `cpu::Isa::supported` says the CPU has it (forces::f64_loop, forces::mixed). They are
+/// private to the crate for that reason.
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod x16 {
     use super::Lane;
     use std::arch::x86_64::*;
     use std::ops::Neg;
 
     vector_ops!(F32x16, __m512, f32, _mm512_set1_ps, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps, _mm512_div_ps);
 
-    // SAFETY (every `unsafe` below): AVX-512F is enabled at compile time (cfg above), and
-    // these intrinsics only read and write registers.
+    // SAFETY (every `unsafe` below): run only where the CPU has AVX-512F (the module's
+    // SAFETY note), and these intrinsics only read and write registers.
     impl Neg for F32x16 {
         type Output = Self;
         #[inline(always)]
@@ -207,16 +213,16 @@ pub mod x16 {
 
 /// Eight f32 lanes in one AVX2 register: the mixed loop's `Lane` on processors with AVX2
 /// and FMA but without AVX-512, as `x16` is with it.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-pub mod x8 {
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod x8 {
     use super::Lane;
     use std::arch::x86_64::*;
     use std::ops::Neg;
 
     vector_ops!(F32x8, __m256, f32, _mm256_set1_ps, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps, _mm256_div_ps);
 
-    // SAFETY (every `unsafe` below): AVX2 and FMA are enabled at compile time (cfg above),
-    // and these intrinsics only read and write registers.
+    // SAFETY (every `unsafe` below): run only where the CPU has AVX2 and FMA (`x16`'s
+    // SAFETY note), and these intrinsics only read and write registers.
     impl F32x8 {
         #[inline(always)]
         pub fn from_array(a: [f32; 8]) -> Self {
@@ -274,7 +280,11 @@ pub mod x8 {
         fn lanes_max(self) -> f64 {
             // SAFETY: __m256 and [f32; 8] have the same size, and any bits are valid f32.
             let a: [f32; 8] = unsafe { std::mem::transmute::<__m256, [f32; 8]>(self.0) };
-            a.iter().fold(f32::NEG_INFINITY, |m, &x| m.max(x)) as f64
+            let mut m = f32::NEG_INFINITY;
+            for x in a {
+                m = m.max(x);
+            }
+            m as f64
         }
     }
 }
@@ -283,16 +293,16 @@ pub mod x8 {
 /// (`forces::f64_loop`), one block of 4 neighbours per "lane" of the generic pair
 /// arithmetic. Lane by lane the same IEEE operations as the scalar f64 (fused multiply-add,
 /// correctly rounded sqrt and division), so the same bits as the portable 4-lane loop.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-pub mod x4 {
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod x4 {
     use super::Lane;
     use std::arch::x86_64::*;
     use std::ops::Neg;
 
     vector_ops!(F64x4, __m256d, f64, _mm256_set1_pd, _mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd, _mm256_div_pd);
 
-    // SAFETY (every `unsafe` below): AVX2 and FMA are enabled at compile time (cfg above),
-    // and these intrinsics only read and write registers.
+    // SAFETY (every `unsafe` below): run only where the CPU has AVX2 and FMA (`x16`'s
+    // SAFETY note), and these intrinsics only read and write registers.
     impl F64x4 {
         #[inline(always)]
         pub fn from_array(a: [f64; 4]) -> Self {
@@ -350,7 +360,11 @@ pub mod x4 {
         #[inline(always)]
         fn lanes_max(self) -> f64 {
             let a = self.to_array();
-            a.iter().fold(0.0, |m: f64, &x| m.max(x))
+            let mut m: f64 = 0.0;
+            for x in a {
+                m = m.max(x);
+            }
+            m
         }
     }
 }

@@ -10,6 +10,7 @@ pub mod boundary;
 pub mod case;
 pub mod checkpoint;
 pub mod config;
+pub mod cpu;
 pub mod diffusion;
 pub mod eos;
 pub mod error;

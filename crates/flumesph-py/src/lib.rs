@@ -267,6 +267,26 @@ fn solver_config<'py>(py: Python<'py>, case: &Bound<'py, PyAny>) -> PyResult<Bou
     pythonize::pythonize(py, &case.solver_config()).map_err(|e| PyValueError::new_err(format!("solver configuration: {e}")))
 }
 
+/// What the pair loop of `precision` ("f64" or "mixed") runs on this CPU under
+/// `numerics.pair_loop = setting` ("auto" or an instruction set this CPU has).
+#[pyfunction]
+#[pyo3(signature = (precision, setting = "auto"))]
+fn pair_loop(precision: &str, setting: &str) -> PyResult<&'static str> {
+    use flumesph_core::config::Precision;
+    use flumesph_core::cpu::Isa;
+    let precision = match precision {
+        "f64" => Precision::F64,
+        "mixed" => Precision::Mixed,
+        other => return Err(PyValueError::new_err(format!("numerics.precision: \"{other}\" is not f64 or mixed"))),
+    };
+    let pinned = match setting {
+        "auto" => None,
+        name => Some(Isa::from_name(name).ok_or_else(|| PyValueError::new_err(format!("numerics.pair_loop: \"{name}\" is not auto, portable, avx2 or avx512")))?),
+    };
+    let isa = Isa::resolve(pinned).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(flumesph_core::forces::pair_loop_name(precision, isa))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Solver>()?;
@@ -274,10 +294,14 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(half_chord, m)?)?;
     m.add_function(wrap_pyfunction!(solver_config, m)?)?;
     m.add_function(wrap_pyfunction!(column_tops, m)?)?;
+    m.add_function(wrap_pyfunction!(pair_loop, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    let best = flumesph_core::cpu::Isa::best();
     let loops = PyDict::new(m.py());
-    loops.set_item("f64", flumesph_core::forces::PAIR_LOOP_F64)?;
-    loops.set_item("mixed", flumesph_core::forces::mixed::PAIR_LOOP)?;
+    loops.set_item("f64", flumesph_core::forces::pair_loop_name(flumesph_core::config::Precision::F64, best))?;
+    loops.set_item("mixed", flumesph_core::forces::pair_loop_name(flumesph_core::config::Precision::Mixed, best))?;
     m.add("PAIR_LOOPS", loops)?;
+    let isas: Vec<&str> = flumesph_core::cpu::Isa::available().iter().map(|i| i.name()).collect();
+    m.add("CPU_PAIR_LOOPS", isas)?;
     Ok(())
 }

@@ -1,10 +1,10 @@
 //! The f64 pair loop: neighbours gathered in blocks of 4 from the packed records
 //! (`NeighbourData`), then the generic pair terms of forces/pair.rs on each lane.
-use super::{lane_geometry, lane_terms, Acc, Block, Centre, NeighbourData, PairParams};
+use super::{lane_geometry, lane_terms, pick_terms, Acc, Block, Centre, NeighbourData, PairParams, RawFluidFn};
 use crate::kernel::Shape;
 use crate::rates::Rates;
 use crate::Real;
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[cfg(target_arch = "x86_64")]
 use crate::lane::x4::F64x4;
 use crate::lane::Lane;
 
@@ -28,33 +28,27 @@ const _: () = {
     assert!(std::mem::size_of::<NeighbourData>() == 16 * R);
 };
 
-/// Fields j, j+1, j+2, j+3 of four neighbours' records, each as four lanes: one 4 × 4
-/// transpose of four 32-byte loads instead of sixteen scalar gathers.
+/// Fields j, j+1, j+2, j+3 of four neighbours' records, each as four lanes (portable form).
 #[inline(always)]
 fn columns4(nb: &[&NeighbourData; LANES], j: usize) -> [[Real; LANES]; 4] {
     debug_assert!(j + 4 <= 16);
-    #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-    {
-        columns4_x4(nb, j).map(F64x4::to_array)
-    }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
-    {
-        let field = |d: &NeighbourData, m: usize| -> Real {
-            // SAFETY: NeighbourData is repr(C) with 16 Real fields, so fields j..j+4 (j ≤ 12)
-            // lie inside each record.
-            unsafe { *(d as *const NeighbourData).cast::<Real>().add(m) }
-        };
-        std::array::from_fn(|m| std::array::from_fn(|k| field(nb[k], j + m)))
-    }
+    let field = |d: &NeighbourData, m: usize| -> Real {
+        // SAFETY: NeighbourData is repr(C) with 16 Real fields, so fields j..j+4 (j ≤ 12)
+        // lie inside each record.
+        unsafe { *(d as *const NeighbourData).cast::<Real>().add(m) }
+    };
+    std::array::from_fn(|m| std::array::from_fn(|k| field(nb[k], j + m)))
 }
 
-/// `columns4` as registers.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+/// `columns4` as registers: one 4 × 4 transpose of four 32-byte loads instead of sixteen
+/// scalar gathers.
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn columns4_x4(nb: &[&NeighbourData; LANES], j: usize) -> [F64x4; 4] {
     debug_assert!(j + 4 <= 16);
-    // SAFETY: AVX is enabled at compile time; NeighbourData is repr(C) with 16 Real fields,
-    // so fields j..j+4 (j ≤ 12) lie inside each record.
+    // SAFETY: runs only inlined into `fluid_particle_avx2` (AVX2 + FMA, run where the CPU has
+    // them); NeighbourData is repr(C) with 16 Real fields, so fields j..j+4 (j ≤ 12) lie
+    // inside each record.
     unsafe {
         use std::arch::x86_64::*;
         let row = |k: usize| _mm256_loadu_pd((nb[k] as *const NeighbourData).cast::<Real>().add(j));
@@ -92,7 +86,7 @@ impl Columns<LANES> for Real {
     }
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[cfg(target_arch = "x86_64")]
 impl Columns<1> for F64x4 {
     #[inline(always)]
     fn columns(nb: &[&NeighbourData; LANES], j: usize) -> [[F64x4; 1]; 4] {
@@ -166,4 +160,29 @@ pub(super) fn fluid_particle<F: Columns<L>, const L: usize, K: Shape, const TENS
         }
     }
     acc.finish(p, a.y, a.u, a.v)
+}
+
+/// The portable loop for the configured terms: any CPU.
+pub(super) fn portable_fn(p: &PairParams) -> RawFluidFn<[NeighbourData]> {
+    pick_terms!(fluid_particle [Real, 4], p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
+}
+
+/// The loop with one AVX2 register per field for the configured terms: CPUs with AVX2 and
+/// FMA only (`cpu::Isa::Avx2`).
+#[cfg(target_arch = "x86_64")]
+pub(super) fn avx2_fn(p: &PairParams) -> RawFluidFn<[NeighbourData]> {
+    pick_terms!(fluid_particle_avx2, p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
+}
+
+/// `fluid_particle` on `F64x4`, compiled for AVX2 and FMA (the inlined lane arithmetic
+/// becomes their instructions).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn fluid_particle_avx2<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool, const EXTRAS: bool>(
+    p: &PairParams,
+    data: &[NeighbourData],
+    a: usize,
+    nbrs: &[u32],
+) -> Rates {
+    fluid_particle::<F64x4, 1, K, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION, EXTRAS>(p, data, a, nbrs)
 }

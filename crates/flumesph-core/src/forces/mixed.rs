@@ -1,8 +1,11 @@
 //! The mixed-precision pair loop (`numerics.precision = "mixed"`): the pair terms of
-//! `super::lane_geometry` and `super::lane_terms` in f32. Three forms, picked at compile
-//! time by `fluid_fn`: blocks of 16 neighbours in one AVX-512 register per field
+//! `super::lane_geometry` and `super::lane_terms` in f32. Three forms, picked at run time
+//! from the CPU by `fluid_fn_for`: blocks of 16 neighbours in one AVX-512 register per field
 //! (`lane::x16::F32x16`), blocks of 8 in one AVX2 register (`lane::x8::F32x8`), both through
-//! `fluid_particle_wide`; and, elsewhere, the portable loop over `[f32; 8]` arrays.
+//! `fluid_particle_wide`; and, elsewhere, the portable loop over `[f32; 8]` arrays (also
+//! compiled for AVX2, for the shift in the continuity). The 16- and 8-lane forms sum in a
+//! different order, so they agree to f32 rounding, not to the bit; the portable loop gives
+//! its AVX2 build's bits.
 //!
 //! Each particle's neighbour-side data is one 64-byte record of 16 f32 (`Packed32`), so a
 //! block is one aligned 512-bit load per record and a 16 × 16 transpose (AVX-512), or 16
@@ -19,7 +22,8 @@
 //! about 6e-5 kg/m³ to rounding, 1e-2 of a typical difference). Sums are per-lane f32 over at most a few tens of
 //! terms, summed in f64; the centre particle's own velocity (dr/dt) and position (drag)
 //! stay f64. Everything outside the pair loop (state, EOS, integration, filters) is f64.
-use super::{geometry, pick_terms, terms, Acc, Block, Centre, FluidFn, Geometry, PairData, PairParams, Rates};
+use super::{geometry, pick_terms, terms, Acc, Block, Centre, FluidFn, Geometry, PairData, PairParams, Rates, RawFluidFn};
+use crate::cpu::Isa;
 use crate::eos::Eos;
 use crate::kernel::Shape;
 use crate::state::{ParticleKind, Particles};
@@ -113,16 +117,25 @@ pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData, shift_rho: b
     });
 }
 
-/// The 16 fields of 8 records as 16 columns of 8 lanes: two aligned 256-bit loads per
-/// record and two 8 × 8 transposes (AVX).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+/// The 16 fields of 8 records as 16 columns of 8 lanes: with `AVX`, two aligned 256-bit
+/// loads per record and two 8 × 8 transposes, else one scalar load per field and record.
 #[inline(always)]
-fn columns(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
+fn columns<const AVX: bool>(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        return columns_avx(nb);
+    }
+    std::array::from_fn(|j| std::array::from_fn(|k| nb[k].f[j]))
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn columns_avx(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
     use std::arch::x86_64::*;
     let mut out = [[0.0f32; L]; 16];
-    // SAFETY: AVX is enabled at compile time (cfg above); every record is 64-byte
-    // aligned (repr align(64)), so both 32-byte halves are aligned loads; the stores
-    // write whole 8-float rows of `out`.
+    // SAFETY: runs only inlined into a loop compiled for AVX2 (run where the CPU has it);
+    // every record is 64-byte aligned (repr align(64)), so both 32-byte halves are aligned
+    // loads; the stores write whole 8-float rows of `out`.
     unsafe {
         for half in 0..2 {
             let r: [__m256; L] = std::array::from_fn(|k| _mm256_load_ps(nb[k].f.as_ptr().add(8 * half)));
@@ -160,13 +173,6 @@ fn columns(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
     out
 }
 
-/// The 16 fields of the records as 16 columns (portable form).
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
-#[inline(always)]
-fn columns(nb: &[&Packed32; L]) -> [[f32; L]; 16] {
-    std::array::from_fn(|j| std::array::from_fn(|k| nb[k].f[j]))
-}
-
 /// The period as hi + lo, and half of it for the minimum-image test (no period: 0, 0, ∞).
 #[inline(always)]
 fn period_hi_lo(p: &PairParams) -> (f32, f32, f32) {
@@ -191,9 +197,9 @@ fn padding(af: &[f32; 16]) -> Packed32 {
     dummy
 }
 
-/// The f32 blocked pair loop of fluid particle a.
+/// The f32 blocked pair loop of fluid particle a (`AVX`: gathered with AVX transposes).
 #[inline(always)]
-fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
+fn fluid_particle<const AVX: bool, K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     p: &PairParams,
     data: &MixedData,
     a: usize,
@@ -211,7 +217,7 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
     let dummy = padding(af);
     let block = |chunk: &[u32]| {
         let nb: [&Packed32; L] = std::array::from_fn(|k| if k < chunk.len() { &recs[chunk[k] as usize] } else { &dummy });
-        let col = columns(&nb);
+        let col = columns::<AVX>(&nb);
         Block::<f32, L> {
             dx: std::array::from_fn(|k| {
                 let (bxh, bxl) = (col[XH][k], col[XL][k]);
@@ -263,13 +269,14 @@ fn fluid_particle<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const L
 /// record (a record is one 64-byte line) and a 16 × 16 transpose in four rounds of 16
 /// shuffles (AVX-512F). Columns the caller does not use are dropped by the compiler with
 /// the shuffles of their last round.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn columns16(nb: &[&Packed32; 16]) -> [crate::lane::x16::F32x16; 16] {
     use crate::lane::x16::F32x16;
     use std::arch::x86_64::*;
-    // SAFETY: AVX-512F is enabled at compile time (cfg above); every record is 64-byte
-    // aligned (repr align(64)) and 64 bytes long, so each load is one aligned line.
+    // SAFETY: runs only inlined into `wide16_avx512` (run where the CPU has AVX-512F); every
+    // record is 64-byte aligned (repr align(64)) and 64 bytes long, so each load is one
+    // aligned line.
     unsafe {
         let r: [__m512; 16] = std::array::from_fn(|k| _mm512_load_ps(nb[k].f.as_ptr()));
         // Round 1: pairs of rows interleaved within each 128-bit lane.
@@ -309,7 +316,7 @@ fn columns16(nb: &[&Packed32; 16]) -> [crate::lane::x16::F32x16; 16] {
 
 /// An f32 vector `Lane` that holds a whole block of neighbours: `F32x16` (AVX-512) or
 /// `F32x8` (AVX2 + FMA).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[cfg(target_arch = "x86_64")]
 trait Wide: crate::lane::Lane {
     /// Neighbours per block.
     const N: usize;
@@ -317,7 +324,7 @@ trait Wide: crate::lane::Lane {
     fn columns(nb: &[&Packed32]) -> [Self; 16];
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+#[cfg(target_arch = "x86_64")]
 impl Wide for crate::lane::x16::F32x16 {
     const N: usize = 16;
     #[inline(always)]
@@ -326,12 +333,12 @@ impl Wide for crate::lane::x16::F32x16 {
     }
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[cfg(target_arch = "x86_64")]
 impl Wide for crate::lane::x8::F32x8 {
     const N: usize = 8;
     #[inline(always)]
     fn columns(nb: &[&Packed32]) -> [Self; 16] {
-        let c = columns(nb.try_into().expect("a block of 8"));
+        let c = columns_avx(nb.try_into().expect("a block of 8"));
         std::array::from_fn(|j| Self::from_array(c[j]))
     }
 }
@@ -342,7 +349,7 @@ impl Wide for crate::lane::x8::F32x8 {
 /// runs as vector code (written for the vector type, not left to the vectoriser: the AVX2
 /// `F32x8` form is 5-15 % faster than the portable 8-lane loop, docs/performance.md, "The
 /// 16-lane loop").
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(
     p: &PairParams,
@@ -411,26 +418,43 @@ fn fluid_particle_wide<W: Wide, K: Shape, const TENSILE: bool, const ARTIFICIAL:
     acc.finish(p, e[1], e[2], e[3])
 }
 
-/// The 8-lane AVX2 loop for the configured terms (what `fluid_fn` picks with AVX2 and FMA
-/// but without AVX-512; public so that tests cover it on AVX-512 machines too).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-pub fn wide8_fn(p: &PairParams) -> FluidFn<MixedData> {
-    pick_terms!(fluid_particle_wide [crate::lane::x8::F32x8], p)
+/// `fluid_particle_wide` on 16 lanes, compiled for AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+fn wide16_avx512<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(p: &PairParams, data: &MixedData, a: usize, nbrs: &[u32]) -> Rates {
+    fluid_particle_wide::<crate::lane::x16::F32x16, K, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(p, data, a, nbrs)
 }
 
-/// The portable 8-lane f32 loop for the configured terms (what `fluid_fn` picks without
-/// AVX2 and FMA; public so that tests cover it on every machine).
-pub fn lanes8_fn(p: &PairParams) -> FluidFn<MixedData> {
-    pick_terms!(fluid_particle, p)
+/// `fluid_particle_wide` on 8 lanes, compiled for AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn wide8_avx2<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(p: &PairParams, data: &MixedData, a: usize, nbrs: &[u32]) -> Rates {
+    fluid_particle_wide::<crate::lane::x8::F32x8, K, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(p, data, a, nbrs)
 }
 
-/// The pair loop `MixedData::fluid_fn` picks in this build (reported by `flumesph bench`).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-pub const PAIR_LOOP: &str = "f32, blocks of 16 neighbours (AVX-512)";
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma", not(target_feature = "avx512f")))]
-pub const PAIR_LOOP: &str = "f32, blocks of 8 neighbours (AVX2)";
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
-pub const PAIR_LOOP: &str = "f32, blocks of 8 neighbours";
+/// The portable 8-lane loop compiled for AVX2 and FMA (its gathers as AVX transposes, its
+/// fused multiply-adds as instructions rather than library calls): the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn lanes8_avx2<K: Shape, const TENSILE: bool, const ARTIFICIAL: bool, const LAMINAR: bool, const SPS: bool, const DIFFUSION: bool>(p: &PairParams, data: &MixedData, a: usize, nbrs: &[u32]) -> Rates {
+    fluid_particle::<true, K, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION>(p, data, a, nbrs)
+}
+
+/// The loop of `isa` for the configured terms. The shift in the continuity gathers the
+/// shift velocities, which only the 8-lane array loop does: it runs that loop on every
+/// instruction set (compiled for AVX2 where the CPU has it).
+fn raw_fn(p: &PairParams, isa: Isa) -> RawFluidFn<MixedData> {
+    let shift_rho = p.shift_ah > 0.0 && p.shift_continuity;
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 | Isa::Avx2 if shift_rho => pick_terms!(lanes8_avx2, p),
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => pick_terms!(wide16_avx512, p),
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => pick_terms!(wide8_avx2, p),
+        _ => pick_terms!(fluid_particle [false], p),
+    }
+}
 
 impl PairData for MixedData {
     #[inline(always)]
@@ -438,25 +462,11 @@ impl PairData for MixedData {
         self.recs[a].f[FLUID] > 0.0
     }
 
-    /// The 16-lane loop where the build targets AVX-512F, the 8-lane vector loop where it
-    /// has AVX2 and FMA only, else the portable 8-lane one (`PAIR_LOOP` names the choice).
-    fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
-        if p.shift_ah > 0.0 && p.shift_continuity {
-            // the shift in the continuity gathers the shift velocities: the portable loop
-            return lanes8_fn(p);
-        }
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-        {
-            pick_terms!(fluid_particle_wide [crate::lane::x16::F32x16], p)
-        }
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma", not(target_feature = "avx512f")))]
-        {
-            wide8_fn(p)
-        }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
-        {
-            lanes8_fn(p)
-        }
+    /// The 16-lane loop on AVX-512F, the 8-lane vector loop on AVX2 and FMA, the portable
+    /// 8-lane one elsewhere (`forces::pair_loop_name` names each).
+    fn fluid_fn_for(p: &PairParams, isa: Isa) -> Option<FluidFn<Self>> {
+        // SAFETY: the CPU has `isa` (checked first), the instruction set the loop is compiled for.
+        isa.supported().then(|| unsafe { FluidFn::new(raw_fn(p, isa)) })
     }
 
     /// Continuity of a wall particle, in f64 from the exact positions and velocities.

@@ -21,7 +21,8 @@ pub(crate) use pair::{geometry, lane_geometry, lane_terms, terms, Acc, Block, Ce
 pub use crate::rates::Rates;
 use rayon::prelude::*;
 
-use crate::config::{SolverConfig, TurbulenceKind, ViscosityKind};
+use crate::config::{Precision, SolverConfig, TurbulenceKind, ViscosityKind};
+use crate::cpu::Isa;
 use crate::eos::Eos;
 use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, Periodic};
@@ -123,6 +124,9 @@ pub struct PairParams {
     /// only: in the periodic flume the streamwise component drives the flow without a
     /// pressure gradient), 0 (Molteni).
     pub diffusion_hyd: Real,
+    /// The instruction set the fluid pair loop is compiled for (`numerics.pair_loop`,
+    /// resolved against this CPU; `config.check` refuses one the CPU lacks).
+    pub isa: Isa,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -182,25 +186,57 @@ impl PairParams {
             rho0: config.rho0,
             diffusion,
             diffusion_hyd,
+            isa: Isa::resolve(config.pair_loop).unwrap_or(Isa::Portable),
         }
     }
 }
 
-/// A fluid particle's pair loop, compiled once per kernel and set of active terms.
-
 /// Packed data the pair loop can read: the f64 `[NeighbourData]` or the
-/// mixed-precision `mixed::MixedData`. `fluid_fn` picks the monomorphised loop for the
-/// active terms.
+/// mixed-precision `mixed::MixedData`. `fluid_fn_for` picks the monomorphised loop for the
+/// active terms and an instruction set.
 pub trait PairData: Sync {
     fn is_fluid(&self, a: usize) -> bool;
-    fn fluid_fn(p: &PairParams) -> FluidFn<Self>;
+    /// The fluid pair loop compiled for `isa`, for the terms `p` turns on; `None` where this
+    /// CPU lacks `isa` (tests force each loop with it).
+    fn fluid_fn_for(p: &PairParams, isa: Isa) -> Option<FluidFn<Self>>;
+    /// The loop of `p.isa` (resolved from `numerics.pair_loop` against this CPU).
+    fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
+        Self::fluid_fn_for(p, p.isa).unwrap_or_else(|| panic!("this CPU lacks the {} pair loop", p.isa.name()))
+    }
     /// A wall particle's rates (continuity only).
     fn wall(&self, p: &PairParams, a: usize, nbrs: &[u32]) -> Rates;
 }
 
+/// A fluid particle's pair loop as compiled: the function of particle a and its
+/// neighbour list. Unsafe because a vector loop may only run where the CPU has its
+/// instruction set.
+pub(crate) type RawFluidFn<D> = unsafe fn(&PairParams, &D, usize, &[u32]) -> Rates;
+
 /// A fluid particle's pair loop (particle a, its neighbour list), compiled once per
-/// kernel and set of active terms.
-pub type FluidFn<D> = fn(&PairParams, &D, usize, &[u32]) -> Rates;
+/// kernel, set of active terms and instruction set, and checked to run on this CPU: only
+/// `PairData::fluid_fn_for` makes one, after `Isa::supported`.
+pub struct FluidFn<D: ?Sized>(RawFluidFn<D>);
+
+impl<D: ?Sized> Clone for FluidFn<D> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<D: ?Sized> Copy for FluidFn<D> {}
+
+impl<D: ?Sized> FluidFn<D> {
+    /// # Safety
+    /// `f` needs no instruction set that this CPU lacks.
+    pub(crate) unsafe fn new(f: RawFluidFn<D>) -> Self {
+        FluidFn(f)
+    }
+
+    #[inline(always)]
+    pub fn call(self, p: &PairParams, data: &D, a: usize, nbrs: &[u32]) -> Rates {
+        // SAFETY: `new`'s contract: the CPU runs this loop.
+        unsafe { (self.0)(p, data, a, nbrs) }
+    }
+}
 
 /// Expands to the monomorphised `$f::<$k, TENSILE, ARTIFICIAL, LAMINAR, SPS, DIFFUSION[, extra…]>` for
 /// the configured terms and kernel of `$p`.
@@ -240,15 +276,19 @@ impl PairData for [NeighbourData] {
     fn is_fluid(&self, a: usize) -> bool {
         self[a].is_fluid > 0.0
     }
-    fn fluid_fn(p: &PairParams) -> FluidFn<Self> {
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-        {
-            wide4_fn(p)
+    /// The portable loop, or the AVX2 + FMA one (`lane::x4::F64x4`) for AVX2 and AVX-512
+    /// alike: both do the same IEEE operations lane by lane, so every CPU gives the same bits.
+    fn fluid_fn_for(p: &PairParams, isa: Isa) -> Option<FluidFn<Self>> {
+        if !isa.supported() {
+            return None;
         }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
-        {
-            lanes4_fn(p)
-        }
+        let f = match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 | Isa::Avx512 => f64_loop::avx2_fn(p),
+            _ => f64_loop::portable_fn(p),
+        };
+        // SAFETY: the CPU has `isa` (checked above), the instruction set `f` is compiled for.
+        Some(unsafe { FluidFn::new(f) })
     }
     #[inline(always)]
     fn wall(&self, p: &PairParams, a: usize, nbrs: &[u32]) -> Rates {
@@ -256,26 +296,17 @@ impl PairData for [NeighbourData] {
     }
 }
 
-/// The portable f64 loop for the configured terms (what `fluid_fn` picks without AVX2 and
-/// FMA; public so that tests compare it with the vector form).
-pub fn lanes4_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
-    use f64_loop::fluid_particle;
-    pick_terms!(fluid_particle [Real, 4], p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
+/// What the pair loop of `precision` runs on `isa` (reported by `flumesph bench` and in
+/// summary.json).
+pub fn pair_loop_name(precision: Precision, isa: Isa) -> &'static str {
+    match (precision, isa) {
+        (Precision::F64, Isa::Portable) => "f64, blocks of 4 neighbours (portable)",
+        (Precision::F64, _) => "f64, blocks of 4 neighbours, AVX2 (F64x4)",
+        (Precision::Mixed, Isa::Portable) => "f32, blocks of 8 neighbours (portable)",
+        (Precision::Mixed, Isa::Avx2) => "f32, blocks of 8 neighbours (AVX2)",
+        (Precision::Mixed, Isa::Avx512) => "f32, blocks of 16 neighbours (AVX-512)",
+    }
 }
-
-/// The f64 loop with one AVX2 register per field (`lane::x4::F64x4`), what `fluid_fn` picks
-/// with AVX2 and FMA.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-pub fn wide4_fn(p: &PairParams) -> FluidFn<[NeighbourData]> {
-    use f64_loop::fluid_particle;
-    pick_terms!(fluid_particle [crate::lane::x4::F64x4, 1], p; p.xsph_epsilon > 0.0 || p.shift_ah > 0.0)
-}
-
-/// The pair loop the f64 precision runs in this build (reported by `flumesph bench`).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-pub const PAIR_LOOP_F64: &str = "f64, blocks of 4 neighbours, AVX2 (F64x4)";
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")))]
-pub const PAIR_LOOP_F64: &str = "f64, blocks of 4 neighbours";
 
 /// Evaluates the rates of every particle.
 pub fn evaluate<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList, data: &D, rates: &mut Vec<Rates>) {
@@ -283,7 +314,7 @@ pub fn evaluate<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList,
 }
 
 /// `evaluate` with a given fluid pair loop (tests run the loops that `fluid_fn` does not
-/// pick on this build with it: `mixed::lanes8_fn`, `mixed::wide8_fn`).
+/// pick on this CPU with it, from `PairData::fluid_fn_for`).
 pub fn evaluate_with<D: PairData + ?Sized>(params: &PairParams, list: &NeighbourList, data: &D, fluid: FluidFn<D>, rates: &mut Vec<Rates>) {
     let n = list.len();
     rates.resize(n, Rates::default());
@@ -347,7 +378,7 @@ pub fn evaluate_then<D: PairData + ?Sized, F>(
 #[inline(always)]
 fn particle_rates<D: PairData + ?Sized>(params: &PairParams, fluid: FluidFn<D>, a: usize, nbrs: &[u32], data: &D) -> Rates {
     if data.is_fluid(a) {
-        fluid(params, data, a, nbrs)
+        fluid.call(params, data, a, nbrs)
     } else {
         data.wall(params, a, nbrs)
     }

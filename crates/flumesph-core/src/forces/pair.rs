@@ -138,7 +138,20 @@ impl<F: Lane, const L: usize> Acc<F, L> {
     /// The lanes summed (in f64) into the rates of particle a at (y_a, u_a, v_a).
     #[inline(always)]
     pub fn finish(&self, p: &PairParams, ya: Real, ua: Real, va: Real) -> Rates {
-        let sum = |v: &[F; L]| v.iter().map(|x| x.lanes_sum()).sum::<Real>();
+        // Index loops rather than iterator adaptors: those may stay out of line, and then run
+        // outside the `#[target_feature]` function of a vector loop. The sum starts at −0.0,
+        // as `Iterator::sum` of floats does, so an all-zero sum keeps its sign.
+        let sum = |v: &[F; L]| {
+            let mut s: Real = -0.0;
+            for x in v {
+                s += x.lanes_sum();
+            }
+            s
+        };
+        let mut mu_max: Real = 0.0;
+        for x in &self.mu_max {
+            mu_max = mu_max.max(x.lanes_max());
+        }
         let mut out = Rates {
             ax: sum(&self.ax) + p.gravity[0] + p.body_force[0],
             ay: sum(&self.ay) + p.gravity[1] + p.body_force[1],
@@ -147,7 +160,7 @@ impl<F: Lane, const L: usize> Acc<F, L> {
             vy: va + sum(&self.xs_v),
             grad: [sum(&self.g[0]), sum(&self.g[1]), sum(&self.g[2]), sum(&self.g[3])],
             div_r: sum(&self.div_r),
-            mu_max: self.mu_max.iter().fold(0.0, |m: Real, x| m.max(x.lanes_max())),
+            mu_max,
             shift: [0.0; 2],
         };
         if let Some(d) = p.drag {

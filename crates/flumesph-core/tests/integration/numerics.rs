@@ -1,8 +1,9 @@
-//! The numerics options against their references: mixed precision against f64, the f64
-//! loop's vector form against its portable form, Verlet against the predictor-corrector,
+//! The numerics options against their references: mixed precision against f64, each
+//! instruction set's pair loop against the portable one, Verlet against the predictor-corrector,
 //! and the particle shift.
 use flumesph_core::config::{DiffusionKind, IntegratorKind, KernelKind, TurbulenceKind};
-use flumesph_core::forces::{self, PairParams};
+use flumesph_core::cpu::Isa;
+use flumesph_core::forces::{self, PairData, PairParams};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
 use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
 
@@ -15,15 +16,22 @@ fn rms(v: impl Iterator<Item = Real>) -> Real {
     (s / n.max(1) as Real).sqrt()
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
+/// Every rate field of a particle, for exact comparisons.
+fn rate_fields(r: &forces::Rates) -> [Real; 13] {
+    [r.ax, r.ay, r.drho, r.vx, r.vy, r.grad[0], r.grad[1], r.grad[2], r.grad[3], r.div_r, r.mu_max, r.shift[0], r.shift[1]]
+}
+
 #[test]
-fn the_f64_vector_loop_gives_the_portable_loops_bits() {
-    // One AVX2 register per field (`forces::wide4_fn`) against the array-of-4 form
-    // (`forces::lanes4_fn`): lane by lane the same IEEE operations, so every rate is equal
-    // to the bit, for both kernels, closed and periodic patches, and each family of terms:
-    // laminar + SPS + diffusion; artificial viscosity + tensile correction; XSPH + shifting
-    // (with the shift in the continuity).
+fn every_f64_loop_this_cpu_runs_gives_the_same_bits() {
+    // Each instruction set's f64 loop (portable array-of-4, one AVX2 register per field on
+    // AVX2 and AVX-512 CPUs), forced in one process: lane by lane the same IEEE operations,
+    // so every rate is equal to the bit, for both kernels, closed and periodic patches, and
+    // each family of terms: laminar + SPS + diffusion; artificial viscosity + tensile
+    // correction; XSPH + shifting (with the shift in the continuity). So f64 results do not
+    // depend on the CPU's vector width.
     let dx = 5.0e-3;
+    let isas = Isa::available();
+    eprintln!("this CPU runs {isas:?}");
     for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
         for periodic in [false, true] {
             let (s, p, list, params) = stepped_patch(dx, kind, periodic);
@@ -34,13 +42,61 @@ fn the_f64_vector_loop_gives_the_portable_loops_bits() {
             let mut extras = params;
             (extras.xsph_epsilon, extras.shift_ah, extras.shift_continuity) = (0.5, 0.5 * dx * dx, true);
             for (terms, pv) in [("laminar+sps+diffusion", params), ("artificial+tensile", art), ("xsph+shift", extras)] {
-                let (mut wide, mut lanes) = (Vec::new(), Vec::new());
-                forces::evaluate_with(&pv, &list, &data[..], forces::wide4_fn(&pv), &mut wide);
-                forces::evaluate_with(&pv, &list, &data[..], forces::lanes4_fn(&pv), &mut lanes);
-                for (i, (w, l)) in wide.iter().zip(&lanes).enumerate() {
-                    let (w, l) = ([w.ax, w.ay, w.drho, w.vx, w.vy, w.grad[0], w.grad[1], w.grad[2], w.grad[3], w.div_r, w.mu_max, w.shift[0], w.shift[1]],
-                                  [l.ax, l.ay, l.drho, l.vx, l.vy, l.grad[0], l.grad[1], l.grad[2], l.grad[3], l.div_r, l.mu_max, l.shift[0], l.shift[1]]);
-                    assert!(w.iter().zip(&l).all(|(a, b)| a == b), "{kind:?} periodic={periodic} {terms}: particle {i} differs: {w:?} against {l:?}");
+                let mut portable = Vec::new();
+                let f = <[forces::NeighbourData] as PairData>::fluid_fn_for(&pv, Isa::Portable).expect("the portable loop runs everywhere");
+                forces::evaluate_with(&pv, &list, &data[..], f, &mut portable);
+                for &isa in &isas[1..] {
+                    let mut wide = Vec::new();
+                    let f = <[forces::NeighbourData] as PairData>::fluid_fn_for(&pv, isa).expect("an available loop");
+                    forces::evaluate_with(&pv, &list, &data[..], f, &mut wide);
+                    for (i, (w, l)) in wide.iter().zip(&portable).enumerate() {
+                        let (w, l) = (rate_fields(w), rate_fields(l));
+                        assert!(w.iter().zip(&l).all(|(a, b)| a.to_bits() == b.to_bits()), "{isa:?} {kind:?} periodic={periodic} {terms}: particle {i} differs: {w:?} against {l:?}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_eight_lane_mixed_loops_give_the_same_bits() {
+    // The mixed precision's 8-lane loops: the portable array loop, the AVX2 register loop
+    // (`F32x8`) and, with the shift in the continuity, the array loop compiled for AVX2. Each
+    // lane runs the same IEEE operations in the same order, and the lanes are summed in the
+    // same order, so every rate is equal to the bit: an AVX2-only CPU and a CPU without AVX2
+    // give the same mixed results. The 16-lane AVX-512 loop sums in another order and agrees
+    // to f32 rounding (`mixed_precision_matches_the_f64_reference`).
+    let dx = 5.0e-3;
+    if !Isa::Avx2.supported() {
+        eprintln!("this CPU has no AVX2: only the portable loop to compare");
+        return;
+    }
+    for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+        for periodic in [false, true] {
+            let (s, mut p, list, params) = stepped_patch(dx, kind, periodic);
+            for i in 0..p.len() {
+                if p.kind[i] == ParticleKind::Fluid {
+                    (p.shift_u[i], p.shift_v[i]) = (2e-3 * (3.0 * p.y[i] / dx).sin(), 1e-3 * (2.0 * p.x[i] / dx).cos());
+                }
+            }
+            let mut art = params;
+            (art.laminar, art.artificial_alpha, art.tensile) = (false, 0.1, true);
+            let mut shifted = params;
+            (shifted.shift_ah, shifted.shift_continuity) = (2.0 * s.config.h, true);
+            for (terms, pv) in [("laminar+sps+diffusion", params), ("artificial+tensile", art), ("shift in the continuity", shifted)] {
+                let mut d32 = forces::mixed::MixedData::default();
+                forces::mixed::pack(&p, s.eos(), &mut d32, pv.shift_rho());
+                let run = |isa: Isa| {
+                    let mut r = Vec::new();
+                    let f = <forces::mixed::MixedData as PairData>::fluid_fn_for(&pv, isa).expect("an available loop");
+                    forces::evaluate_with(&pv, &list, &d32, f, &mut r);
+                    r
+                };
+                let (portable, avx2) = (run(Isa::Portable), run(Isa::Avx2));
+                for (i, (a, b)) in avx2.iter().zip(&portable).enumerate() {
+                    let (a, b) = (rate_fields(a), rate_fields(b));
+                    assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "{kind:?} periodic={periodic} {terms}: particle {i} differs: {a:?} against {b:?}");
                 }
             }
         }
@@ -69,21 +125,21 @@ fn mixed_precision_matches_the_f64_reference() {
             (pa.laminar, pa.artificial_alpha, pa.tensile) = (false, 0.1, true);
             let mut r32 = Vec::new();
             for (terms, pv) in [("laminar", params), ("artificial+tensile", pa)] {
-                let (mut r64, mut r8) = (Vec::new(), Vec::new());
+                let mut r64 = Vec::new();
                 forces::evaluate(&pv, &list, &d64[..], &mut r64);
                 forces::evaluate(&pv, &list, &d32, &mut r32);
-                // The portable 8-lane loop too (and the AVX2 one where the build has AVX2),
-                // whichever `evaluate` picked.
-                forces::evaluate_with(&pv, &list, &d32, forces::mixed::lanes8_fn(&pv), &mut r8);
-                #[allow(unused_mut)]
-                let mut loops = vec![("fluid_fn", &r32), ("lanes8", &r8)];
-                #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-                let mut rv = Vec::new();
-                #[cfg(all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma"))]
-                {
-                    forces::evaluate_with(&pv, &list, &d32, forces::mixed::wide8_fn(&pv), &mut rv);
-                    loops.push(("wide8", &rv));
-                }
+                // Every loop this CPU runs (portable, AVX2, AVX-512), whichever `evaluate` picked.
+                let forced: Vec<(Isa, Vec<forces::Rates>)> = Isa::available()
+                    .into_iter()
+                    .map(|isa| {
+                        let mut r = Vec::new();
+                        let f = <forces::mixed::MixedData as PairData>::fluid_fn_for(&pv, isa).expect("an available loop");
+                        forces::evaluate_with(&pv, &list, &d32, f, &mut r);
+                        (isa, r)
+                    })
+                    .collect();
+                let mut loops = vec![("fluid_fn", &r32)];
+                loops.extend(forced.iter().map(|(isa, r)| (isa.name(), r)));
                 let fields: [(&str, fn(&forces::Rates) -> Real); 8] = [
                     ("ax", |r| r.ax),
                     ("ay", |r| r.ay),
