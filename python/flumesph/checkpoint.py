@@ -6,14 +6,20 @@ One NumPy .npz archive (no pickle) per checkpoint, holding
 - `meta`: JSON of the Python-side state: output schedule, time-series rows, snapshot list,
   wall time, statistics time series (JSON keeps ints as ints and floats bit-exact);
 - `stat_*`: the statistics accumulator arrays.
+- `checksum`: SHA-256 (hex) of every other array's name, dtype, shape and bytes, so a file
+  damaged where the zip format does not look (or that unzips whole but was altered) is
+  caught too.
 Written to a temporary file, flushed, fsynced and renamed (output.write_atomic), so a
 checkpoint is complete or absent even under SIGKILL; the last two are kept, and reading
-falls back to the older one if the newer cannot be read.
+falls back to the older one if the newer cannot be read (a truncated copy, a full disk),
+naming the one it skipped and keeping it as `checkpoint_<steps>.npz.damaged`.
 """
 from __future__ import annotations
 
+import hashlib
 import io
 import json
+import zipfile
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -50,6 +56,7 @@ def write_checkpoint(sim: "Simulation", directory: Path, keep: int = 2) -> Path:
         arrays["stat_n"] = stats["n"]
         for k, v in stats["sums"].items():
             arrays[f"stat_{k}"] = v
+    arrays["checksum"] = np.frombuffer(_checksum(arrays).encode(), dtype=np.uint8)
     buf = io.BytesIO()
     np.savez(buf, **arrays)
     path = directory / f"checkpoint_{sim.steps:012d}.npz"
@@ -60,52 +67,89 @@ def write_checkpoint(sim: "Simulation", directory: Path, keep: int = 2) -> Path:
     return path
 
 
+def _checksum(arrays: dict[str, np.ndarray]) -> str:
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        if name == "checksum":
+            continue
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"{name}|{a.dtype.str}|{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
 def _read(path: Path) -> dict:
     """The state dict (as `Simulation.state_dict`) held by one checkpoint file."""
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(z["meta"].tobytes().decode())
-        if meta.get("format") != FORMAT:
-            raise CheckpointError(f"{path}: checkpoint format {meta.get('format')} is not {FORMAT}")
-        sums = {k[5:]: z[k].copy() for k in z.files if k.startswith("stat_") and k != "stat_n"}
-        stats = None
-        if meta["statistics"] is not None and "stat_n" in z.files:
-            stats = {**meta["statistics"], "n": z["stat_n"].copy(), "sums": sums}
-        gauges = None
-        if meta.get("gauges_t") is not None and "gauges_elevation" in z.files:
-            gauges = {"t": meta["gauges_t"], "elevation": z["gauges_elevation"].copy()}
-        return {
-            "core": z["core"].tobytes(),
-            "steps": meta["steps"],
-            "next": meta["next"],
-            "wall_time_s": meta["wall_time_s"],
-            "snapshots": meta["snapshots"],
-            "still_sigma": meta.get("still_sigma"),
-            "timeseries": {"rows": meta["timeseries"]},
-            "statistics": stats,
-            "gauges": gauges,
-        }
+    if path.stat().st_size == 0:
+        raise CheckpointError("an empty file (zero length)")
+    with np.load(path, allow_pickle=False) as archive:
+        # every member read whole here: the zip's CRC-32 of each is checked on the way
+        z = {k: archive[k] for k in archive.files}
+    if "checksum" in z:  # checkpoints before the checksum have none
+        if z["checksum"].tobytes().decode("ascii", "replace") != _checksum(z):
+            raise CheckpointError("its checksum does not match its contents: the file was altered or damaged")
+    for key in ("core", "meta"):
+        if key not in z:
+            raise CheckpointError(f"no '{key}' record: not a flumesph checkpoint")
+    meta = json.loads(z["meta"].tobytes().decode())
+    if meta.get("format") != FORMAT:
+        raise CheckpointError(f"{path}: checkpoint format {meta.get('format')} is not {FORMAT}")
+    sums = {k[5:]: z[k].copy() for k in z if k.startswith("stat_") and k != "stat_n"}
+    stats = None
+    if meta["statistics"] is not None and "stat_n" in z:
+        stats = {**meta["statistics"], "n": z["stat_n"].copy(), "sums": sums}
+    gauges = None
+    if meta.get("gauges_t") is not None and "gauges_elevation" in z:
+        gauges = {"t": meta["gauges_t"], "elevation": z["gauges_elevation"].copy()}
+    return {
+        "core": z["core"].tobytes(),
+        "steps": meta["steps"],
+        "next": meta["next"],
+        "wall_time_s": meta["wall_time_s"],
+        "snapshots": meta["snapshots"],
+        "still_sigma": meta.get("still_sigma"),
+        "timeseries": {"rows": meta["timeseries"]},
+        "statistics": stats,
+        "gauges": gauges,
+    }
 
 
 def _restore(sim: "Simulation", path: Path) -> None:
     sim.load_state_dict(_read(path))
 
 
-def read_latest(sim: "Simulation", directory: Path) -> Path:
-    """Restores `sim` from the newest readable checkpoint in `directory`; returns its path."""
+def read_latest(sim: "Simulation", directory: Path) -> tuple[Path, list[str]]:
+    """Restores `sim` from the newest readable checkpoint in `directory`; returns its path
+    and one warning for each newer checkpoint it skipped (kept as `<name>.damaged`). A
+    CheckpointError if none reads; then no file is moved."""
     for stale in directory.glob(".checkpoint_*.tmp"):  # left by a kill during a write
         stale.unlink(missing_ok=True)
     files = sorted(directory.glob("checkpoint_*.npz"), reverse=True)
     if not files:
         raise CheckpointError(f"no checkpoint in {directory}: the run stopped before its first checkpoint; start it again without --resume")
-    errors = []
+    errors: list[tuple[Path, str]] = []
     for f in files:
         try:
             _restore(sim, f)
-            return f
         except CheckpointError as e:
             if "different case" in str(e):  # also another version: the config digest differs
                 raise CheckpointError(f"{f}: {e}") from None
-            errors.append(f"{f.name}: {e}")
-        except (OSError, ValueError, KeyError, json.JSONDecodeError) as e:
-            errors.append(f"{f.name}: {e}")
-    raise CheckpointError(f"no readable checkpoint in {directory} ({'; '.join(errors)})")
+            errors.append((f, str(e)))
+            continue
+        except Exception as e:  # noqa: BLE001 - a damaged archive fails in zipfile, zlib, numpy or json, each its own way
+            errors.append((f, _why(e)))
+            continue
+        warnings = []
+        for bad, why in errors:
+            kept = bad.with_name(bad.name + ".damaged")
+            bad.replace(kept)  # out of the rotation, which would otherwise keep it as the newest
+            warnings.append(f"skipped {bad} ({why}); resumed from the older {f.name} at t = {sim.time:.6g} s; the damaged file is kept as {kept.name}")
+        return f, warnings
+    listing = "; ".join(f"{f.name}: {why}" for f, why in errors)
+    raise CheckpointError(f"no readable checkpoint in {directory} ({listing}); nothing was changed: restore a checkpoint, or start the run again without --resume")
+
+
+def _why(e: Exception) -> str:
+    text = str(e).strip().splitlines()[0] if str(e).strip() else ""
+    kind = "truncated or not a zip archive" if isinstance(e, (zipfile.BadZipFile, EOFError)) else "damaged"
+    return f"{kind}: {type(e).__name__}{': ' + text if text else ''}"

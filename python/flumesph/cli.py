@@ -126,6 +126,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
             raise CaseError("--resume and --force do not go together: --force starts the run directory afresh")
         sim, out = _resume(args)
         case = sim.case
+        for warning in sim.resume_warnings:
+            print(f"warning: {warning}", file=sys.stderr)
         print(f"{case.name}: resuming at t = {sim.time:.6g} s (step {sim.steps}) in {out}, to t = {end_time(case):g} s", file=sys.stderr)
     else:
         case = Case.load(args.case)

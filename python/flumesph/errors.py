@@ -24,7 +24,7 @@ class InstabilityError(FlumesphError, RuntimeError):
 
 
 class OutputError(FlumesphError, OSError):
-    """A run directory cannot be created or written."""
+    """A run directory cannot be created or written, or one of its files cannot be read."""
 
 
 class CheckpointError(FlumesphError):

@@ -15,6 +15,7 @@ from .case import Case
 from .column import solve_case
 from .errors import OutputError
 from .output import read_vtp, write_atomic
+from .rundir import read_case, read_csv, read_netcdf, read_summary
 from .validation import bed_stress, flow_scales, stress_budget, stress_shares
 
 
@@ -35,20 +36,14 @@ class Run:
         self.dir = Path(directory)
         if not (self.dir / "summary.json").exists() or not (self.dir / "case.toml").exists():
             raise OutputError(f"{self.dir} is not a run directory (needs case.toml and summary.json)")
-        self.case = Case.from_toml(self.dir / "case.toml")
-        self.summary = json.loads((self.dir / "summary.json").read_text())
+        self.case = read_case(self.dir)
+        self.summary = read_summary(self.dir)
 
     def csv(self, name):
-        import pandas as pd
-
-        p = self.dir / name
-        return pd.read_csv(p) if p.exists() else None
+        return read_csv(self.dir, name)
 
     def nc(self, name):
-        import xarray as xr
-
-        p = self.dir / name
-        return xr.load_dataset(p) if p.exists() else None
+        return read_netcdf(self.dir, name)
 
     def gauges(self, min_samples: int = 10):
         """surface.nc if it holds enough samples for statistics, else None."""

@@ -45,6 +45,7 @@ class Simulation:
         from .resources import check_fits
 
         self.case = case
+        self.resume_warnings: list[str] = []  # checkpoints skipped by `load`, as one line each
         self.estimate = check_fits(case)
         self._solver = _core.Solver(case.to_dict(), core_initial(case))  # the core reads the schema's sections (crates/flumesph-core/src/case.rs)
         self.out = Path(out) if out is not None else None
@@ -136,7 +137,8 @@ class Simulation:
         `run()` continues it, with outputs in the same directory. The case is the one in
         its case.toml, or `case` if given, with `overrides` (same keys as --set) on top;
         only RESUMABLE_CHANGES may differ from the stored case (CaseError otherwise), and a
-        changed case is written to case.toml."""
+        changed case is written to case.toml. A newer checkpoint that cannot be read is
+        skipped for the older one and named in `resume_warnings`."""
         from .checkpoint import read_latest
 
         directory = Path(directory)
@@ -160,7 +162,7 @@ class Simulation:
                 stale.unlink(missing_ok=True)
             (directory / "snapshots").mkdir(exist_ok=True)  # a user may have deleted the snapshots to save space
             sim = cls(stored, out=directory, _resume=True, _lock=lock)
-            read_latest(sim, directory / "checkpoint")
+            _, sim.resume_warnings = read_latest(sim, directory / "checkpoint")
             if asked != stored:
                 sim.case = asked
                 write_atomic(directory / "case.toml", asked.to_toml())
@@ -430,6 +432,7 @@ class Simulation:
             # steps on the adaptive pool's single-thread fallback since the start or the resume
             "fallback_steps": self._solver.fallback_steps,
             "precision": self.case["numerics.precision"],
+            "pair_loop": _core.pair_loop(self.case["numerics.precision"], self.case["numerics.pair_loop"]),
             "integrator": self.case["numerics.integrator"],
             "boundary": self.case["numerics.boundary"],
             "density_diffusion": self.case["numerics.density_diffusion"],

@@ -12,6 +12,7 @@ import numpy as np
 
 from .errors import OutputError
 from .output import write_atomic
+from .rundir import read_case, read_csv
 from .report import _save, html_page, matplotlib_pyplot, write_report
 
 # (column, label) of the numbers drawn against each swept parameter
@@ -132,10 +133,22 @@ def _best_fit_figure(fits, parameter, plt, path):
     return _save(fig, path)
 
 
-def _profiles(directory: Path, names, plt, path, measured=None):
-    import pandas as pd
+def _readable(directory: Path, names, name: str, damaged: dict[str, str]):
+    """(run, table) for each run whose DIR/run/NAME reads; a damaged one is noted in `damaged`."""
+    found = []
+    for n in names:
+        try:
+            t = read_csv(directory / n, name)
+        except OutputError as e:
+            damaged.setdefault(n, str(e))
+            continue
+        if t is not None:
+            found.append((n, t))
+    return found
 
-    found = [(n, pd.read_csv(directory / n / "profiles.csv")) for n in names if (directory / n / "profiles.csv").exists()]
+
+def _profiles(directory: Path, names, plt, path, measured=None, damaged=None):
+    found = _readable(directory, names, "profiles.csv", damaged if damaged is not None else {})
     if not found:
         return None
     fig, axes = plt.subplots(1, 2, figsize=(9, 4.5), sharey=True)
@@ -145,9 +158,7 @@ def _profiles(directory: Path, names, plt, path, measured=None):
             axes[0].plot(p["column_u_ms"], 1e3 * p["y_m"], "--", color=line.get_color(), lw=0.8)
         axes[1].plot(p["tau_pa"], 1e3 * p["y_m"], color=line.get_color())
     if measured is not None:  # heights above the datum: drawn at the first run's datum
-        from .case import Case
-
-        datum = Case.from_toml(directory / found[0][0] / "case.toml").datum
+        datum = read_case(directory / found[0][0]).datum
         axes[0].plot(measured["u_ms"], 1e3 * (measured["y_m"] + datum), "ko", mfc="none", label="measured")
         if "tau_pa" in measured:
             axes[1].plot(measured["tau_pa"], 1e3 * (measured["y_m"] + datum), "ko", mfc="none")
@@ -159,10 +170,8 @@ def _profiles(directory: Path, names, plt, path, measured=None):
     return _save(fig, path)
 
 
-def _velocity_history(directory: Path, names, plt, path):
-    import pandas as pd
-
-    found = [(n, pd.read_csv(directory / n / "timeseries.csv")) for n in names if (directory / n / "timeseries.csv").exists()]
+def _velocity_history(directory: Path, names, plt, path, damaged=None):
+    found = _readable(directory, names, "timeseries.csv", damaged if damaged is not None else {})
     if not found:
         return None
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -235,19 +244,21 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
     directory = Path(directory)
     if not (directory / "sweep.csv").exists():
         raise OutputError(f"{directory} is not a sweep directory (no sweep.csv)")
-    df = pd.read_csv(directory / "sweep.csv", index_col="run")
+    df = read_csv(directory, "sweep.csv", columns=("run", "status"), text_columns=None).set_index("run")
     plan = Sweep.read_plan(directory)
     data = read_measured(measured) if measured is not None else None
     out = directory / "report"
     out.mkdir(exist_ok=True)
     plt = matplotlib_pyplot()
     links = {}
+    damaged: dict[str, str] = {}  # run: why its report or part of the figures left it out
     for name in df.index:
         if df.loc[name, "status"] == "completed" and (directory / name / "summary.json").exists():
             with_profile = data is not None and (directory / name / "profiles.csv").exists()
             try:
                 links[name] = write_report(directory / name, measured=measured if with_profile else None).relative_to(directory)
-            except OutputError:
+            except OutputError as e:
+                damaged[name] = str(e)
                 continue
             if with_profile:
                 df.loc[name, "measured_msep_pct"] = json.loads((directory / name / "report" / "measured.json").read_text())["velocity_msep_pct"]
@@ -266,8 +277,9 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
             fits_html = "<h2>Best fit of each base case</h2><p>The " + html.escape(others[0]) + " whose run has the least MSEP against the log law (<a href=\"best_fit.csv\">best_fit.csv</a>): " + ", ".join(f"{html.escape(str(b))}: {_cell(r[others[0]])}" for b, r in fits.iterrows()) + ".</p>"
 
     done = [n for n in df.index if df.loc[n, "status"] == "completed"]
-    figures.append(_profiles(directory, done, plt, out / "profiles.png", data))
-    figures.append(_velocity_history(directory, list(df.index), plt, out / "velocity_history.png"))
+    figures.append(_profiles(directory, done, plt, out / "profiles.png", data, damaged))
+    figures.append(_velocity_history(directory, list(df.index), plt, out / "velocity_history.png", damaged))
+    left_out = "".join(f'<p class="warning">Left out of this report: {html.escape(n)}: {html.escape(why)}</p>' for n, why in damaged.items())
     columns = ["status", *[p for p in plan.parameters if p in df], *[c for c in ("depth_averaged_velocity_ms", "depth_averaged_velocity_ci95_ms", "column_velocity_ms", "velocity_error_pct", "column_velocity_error_pct", "water_depth_mm", "velocity_msep_pct", "measured_msep_pct", "wall_time_s", "error") if c in df]]
     head = "".join(f"<th>{html.escape(c)}</th>" for c in ["run", *columns])
     body = []
@@ -277,7 +289,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
     counts = df["status"].value_counts().to_dict()
     explorer = _explorer(df, [p for p in plan.parameters if p in df])
     imgs = "\n".join(f'<figure><img src="{p.name}" alt="{p.name}"><figcaption>{p.name}</figcaption></figure>' for p in figures if p is not None)
-    page = html_page(f"flumesph sweep: {plan.name}", f"""
+    page = html_page(f"flumesph sweep: {plan.name}", f"""{left_out}
 <p>{html.escape(plan.description)}</p>
 <p>{len(df)} runs: {', '.join(f'{v} {html.escape(str(k))}' for k, v in counts.items())}. Swept: {html.escape(', '.join(plan.parameters) or '–')}. All numbers: <a href="../sweep.csv">sweep.csv</a>, <a href="../sweep.nc">sweep.nc</a>.</p>
 <table><tr>{head}</tr>

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import io
-import json
 import math
 import warnings
 from pathlib import Path
@@ -14,6 +13,7 @@ import numpy as np
 from . import analysis as an
 from .case import Case
 from .column import solve_case
+from .rundir import read_case, read_csv, read_netcdf, read_summary
 
 VELOCITY_TARGET_PCT = 7.0  # U against Table 1 (the data's own floor is 5.78 %: docs/validation.md, "The drag constant")
 COLUMN_TARGET_PCT = 3.0  # the SPH's U against its 1D column model
@@ -48,12 +48,9 @@ def linear_law_error(case: Case, prof: dict[str, np.ndarray], surface: float) ->
 
 
 def read_profiles(run: Path) -> dict[str, np.ndarray] | None:
-    path = run / "profiles.csv"
-    if not path.exists():
+    df = read_csv(run, "profiles.csv", columns=("y_m", "u_ms"))
+    if df is None:
         return None
-    import pandas as pd
-
-    df = pd.read_csv(path)
     return {c: df[c].to_numpy(dtype=float) for c in df.columns}
 
 
@@ -67,7 +64,7 @@ def flow_scales(case: Case, summary: dict[str, Any]) -> tuple[float, float, floa
 
 
 def _read_run(run: Path) -> tuple[Case, dict[str, Any], dict[str, np.ndarray] | None]:
-    return Case.from_toml(run / "case.toml"), json.loads((run / "summary.json").read_text()), read_profiles(run)
+    return read_case(run), read_summary(run), read_profiles(run)
 
 
 def condition_row(run: str | Path) -> dict[str, Any]:
@@ -82,12 +79,9 @@ def _condition_row(run: Path, case: Case, s: dict[str, Any], prof: dict[str, np.
     surface = run_surface(case, s)
     u = s["depth_averaged_velocity_ms"]
     last = None
-    ts = run / "timeseries.csv"
     drift = s.get("depth_averaged_velocity_drift_pct_per_s")
-    if ts.exists():
-        import pandas as pd
-
-        df = pd.read_csv(ts)
+    df = read_csv(run, "timeseries.csv", columns=("time_s", "depth_averaged_velocity_ms"))
+    if df is not None and len(df):
         w = df[df["time_s"] >= s["statistics_start_s"]]
         if len(w) > 2 and drift is None:
             slope = np.polyfit(w["time_s"], w["depth_averaged_velocity_ms"], 1)[0]
@@ -182,20 +176,18 @@ def stress_budget(run: str | Path, case: Case | None = None, summary: dict[str, 
     without stats.nc or a surface. `case` and `summary`, where the caller has them, save
     reading case.toml and summary.json again."""
     run = Path(run)
-    nc = run / "stats.nc"
-    if not nc.exists():
+    ds = read_netcdf(run, "stats.nc")
+    if ds is None:
         return None
-    import xarray as xr
-
-    case = case if case is not None else Case.from_toml(run / "case.toml")
-    s = summary if summary is not None else json.loads((run / "summary.json").read_text())
+    case = case if case is not None else read_case(run)
+    s = summary if summary is not None else read_summary(run)
     H = run_surface(case, s)
     U, drift = s.get("depth_averaged_velocity_ms"), s.get("depth_averaged_velocity_drift_pct_per_s")
     if not math.isfinite(H) or U is None:
         return None
     accel = U * drift / 100.0 if drift is not None and math.isfinite(drift) else 0.0
     rho = case["fluid.density"]
-    with xr.open_dataset(nc) as ds:
+    with ds:
         y = ds.y.values
         u, v = ds.u.values, ds.v.values
         with warnings.catch_warnings():
@@ -214,7 +206,7 @@ def stress_shares(run: str | Path, case: Case | None = None, summary: dict[str, 
     roughness tops and of the surface): each carrier's share of the needed stress, %
     (closure, resolved, dispersive, rest), the integrals of the profiles over those heights,
     and the rest's viscosity there, Σ rest / (ρ Σ ∂ū/∂y), m²/s (`numerical_viscosity_m2s`)."""
-    case = case if case is not None else Case.from_toml(Path(run) / "case.toml")
+    case = case if case is not None else read_case(Path(run))
     b = stress_budget(run, case, summary)
     if b is None:
         return None
@@ -253,11 +245,9 @@ def bed_model_row(run: str | Path) -> dict[str, Any]:
             row[f"{comp}_rms_{kind}_nn"] = an.outer_intensity_ratio(prof["y_m"], prof[col], u_star, H, comp) if prof is not None and col in prof else None
     row.update(skewness=None, kurtosis=None, celerity_ms=None, celerity_peak_to_baseline=None, celerity_verdict="no gauge samples",
                r30_extreme=None, r30_lag_over_separation=None)
-    nc = run / "surface.nc"
-    if nc.exists():
-        import xarray as xr
-
-        with xr.open_dataset(nc) as sf:
+    sf = read_netcdf(run, "surface.nc")
+    if sf is not None:
+        with sf:
             if sf.sizes["time"] >= 10:
                 e, x, t = sf.elevation.values, sf.x.values, sf.time.values
                 dt = float(np.median(np.diff(t)))
@@ -330,8 +320,8 @@ def run_agreement(ref_dir: Path, other_dir: Path) -> dict[str, float]:
     """`profile_agreement` of two run folders' profiles.csv, with τ_b (`bed_stress`) at the
     reference run's mean surface (`run_surface`), as the validation rows use it."""
     ref_dir, other_dir = Path(ref_dir), Path(other_dir)
-    case = Case.from_toml(ref_dir / "case.toml")
-    tau_b, _ = bed_stress(case, run_surface(case, json.loads((ref_dir / "summary.json").read_text())))
+    case = read_case(ref_dir)
+    tau_b, _ = bed_stress(case, run_surface(case, read_summary(ref_dir)))
     profiles = [read_profiles(d) for d in (ref_dir, other_dir)]
     for d, prof in zip((ref_dir, other_dir), profiles):
         if prof is None:
