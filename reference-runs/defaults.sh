@@ -71,16 +71,7 @@ queue() { for n in "$@"; do one "$n" || return; done; }
 
 keep() {  # copy what the table needs and what a later `start` resumes from
   for dir in "$RUNS"/condition-*; do
-    [ -d "$dir" ] || continue
-    local to=$KEEP/$(basename "$dir")
-    rm -rf "$to" && mkdir -p "$to"
-    cp "$dir"/{case.toml,summary.json,timeseries.csv,profiles.csv,stats.nc,surface.nc} "$to/" 2>/dev/null
-    local newest
-    newest=$(ls "$dir"/checkpoint/checkpoint_*.npz 2>/dev/null | tail -1)
-    if ! finished "$dir" && [ -n "$newest" ]; then
-      mkdir -p "$to/checkpoint"
-      cp "$newest" "$to/checkpoint/"
-    fi
+    [ -d "$dir" ] && keep_run "$dir" "$KEEP/$(basename "$dir")"
   done
 }
 

@@ -1,7 +1,22 @@
-# What the reference ref15 and the fast job fast15 share (sourced by both scripts).
+# What the reference-run scripts share (sourced by ref15.sh, fast15.sh, defaults.sh and
+# own-flumes.sh).
 # Their numerics: Wendland C2, shifting 2.0, walls Δx/4 below the line, no density filter.
 NUMERICS=(--set 'numerics.kernel="wendland-c2"' --set numerics.shifting=2.0
           --set numerics.wall_offset=0.25 --set 'numerics.density_filter="none"')
 
 # finished DIR: whether the run in DIR has completed (its summary.json says so)
 finished() { grep -q '"status": "completed"' "$1/summary.json" 2>/dev/null; }
+
+# keep_run DIR TO: copy what the tables read (case, summary, time series, profiles, stats.nc,
+# surface.nc) from run DIR into TO, with the newest checkpoint of a run that has not finished,
+# so that a fresh clone continues it
+keep_run() {
+  local dir=$1 to=$2 newest
+  rm -rf "$to" && mkdir -p "$to"
+  cp "$dir"/{case.toml,summary.json,timeseries.csv,profiles.csv,stats.nc,surface.nc} "$to/" 2>/dev/null
+  newest=$(ls "$dir"/checkpoint/checkpoint_*.npz 2>/dev/null | tail -1)
+  if ! finished "$dir" && [ -n "$newest" ]; then
+    mkdir -p "$to/checkpoint"
+    cp "$newest" "$to/checkpoint/"
+  fi
+}

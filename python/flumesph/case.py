@@ -16,8 +16,9 @@ from typing import Any, Mapping
 
 import tomli_w
 
+from .column import end_time, solve_case
 from .errors import CaseError
-from .schema import BY_KEY, FIELDS, RESOLVED_BED, SECTIONS, VALIDATED, Field
+from .schema import BY_KEY, FIELDS, RESOLVED_BED, ROUGH_BED, ROUGH_BED_MIN_SOUND_SPEED, SECTIONS, VALIDATED, Field
 
 
 # A case file is a few kB; a larger one is refused before it is parsed.
@@ -170,6 +171,22 @@ def _check_field(f: Field, value: Any) -> Any:
     raise AssertionError(f"unknown field kind {f.kind}")
 
 
+def _preset_name(name: Any, what: str) -> str:
+    """`name` if it is a built-in case, else a CaseError with the nearest name."""
+    from .presets import PRESETS
+
+    if isinstance(name, str) and name in PRESETS:
+        return name
+    close = difflib.get_close_matches(name, list(PRESETS), n=1) if isinstance(name, str) else []
+    hint = f'; did you mean "{close[0]}"?' if close else ""
+    prefix = f'unknown {what} "{name}"' if isinstance(name, str) else f"{what} ({_fmt(name)}) must be the name of a preset"
+    return _raise(CaseError(f"{prefix}{hint} (see `flumesph presets`)"))
+
+
+def _raise(e: Exception):
+    raise e
+
+
 class Case:
     """A validated case. Build with `Case.preset`, `Case.from_toml` or `Case.from_dict`."""
 
@@ -181,6 +198,11 @@ class Case:
         if data is not None and not isinstance(data, Mapping):
             raise CaseError(f"a case ({_fmt(data)}) must be a table of sections and fields, such as {{'domain': {{'depth': 0.046}}}}")
         given = _flatten(data or {})
+        if "base" in given:  # `base = "condition-3"` at the top of a case file: the preset it starts from
+            base_name = given.pop("base")
+            if preset is not None and base_name != preset:
+                raise CaseError(f'base ("{base_name}") names another preset than the one this case starts from ("{preset}")')
+            preset = _preset_name(base_name, "base")
         unknown = [k for k in given if k not in BY_KEY]
         if unknown:
             k = unknown[0]
@@ -196,9 +218,13 @@ class Case:
         pick = lambda key: given.get(key, base.get(key, BY_KEY[key].default))  # noqa: E731
         scheme = _check_field(BY_KEY["numerics.scheme"], pick("numerics.scheme"))
         kind = _check_field(BY_KEY["domain.kind"], pick("domain.kind"))
+        rough = kind == "flume" and (bool(_check_field(BY_KEY["bed.drag"], pick("bed.drag"))) or pick("bed.model") != "drag")
         if scheme == "validated":
             layers.append(VALIDATED[kind])
+        if rough:
+            layers.append(ROUGH_BED[scheme])
         layers += [base, variants.get(scheme, {}), given]
+        explicit = {**base, **variants.get(scheme, {}), **given}
         values = {f.key: copy.deepcopy(f.default) for f in FIELDS}
         for layer in layers:
             for k, v in layer.items():
@@ -214,6 +240,9 @@ class Case:
         self.warnings: list[str] = []
         self._solver_config: dict[str, Any] | None = None
         self._check_rules()
+        if rough:
+            self._rough_bed_protocol(scheme, explicit)
+        self._check_speeds()
 
     # construction -------------------------------------------------------------------
     @classmethod
@@ -244,13 +273,7 @@ class Case:
 
     @classmethod
     def preset(cls, name: str) -> "Case":
-        from .presets import PRESETS
-
-        if name not in PRESETS:
-            close = difflib.get_close_matches(name, list(PRESETS), n=1)
-            hint = f'; did you mean "{close[0]}"?' if close else ""
-            raise CaseError(f'unknown preset "{name}"{hint} (see `flumesph presets`)')
-        return cls(preset=name)
+        return cls(preset=_preset_name(name, "preset"))
 
     @classmethod
     def load(cls, spec: str) -> "Case":
@@ -385,6 +408,42 @@ class Case:
         depth = self["domain.depth"] if kind == "flume" else max((b["y"][1] for b in self["domain.fluid_blocks"]), default=0.0)
         return max(u0, math.sqrt(g * depth))
 
+    def _rough_bed_protocol(self, scheme: str, explicit: Mapping[str, Any]) -> None:
+        """The values of the rough-bed recipe that follow from the column model, in the
+        fields not given (schema.ROUGH_BED): c₀ at least 10× the column's largest speed
+        (never below the scheme's floor, rounded up to a whole m/s), and under "sphysics"
+        the paper's uniform start at the measured U (reference.mean_velocity), else the
+        column's."""
+        need_c0 = "fluid.sound_speed" not in explicit
+        need_u0 = scheme == "sphysics" and "initial.velocity" not in explicit
+        if not (need_c0 or need_u0):
+            return
+        try:
+            col = solve_case(self)
+        except CaseError:
+            raise
+        except (ValueError, RuntimeError):  # no streamwise forcing: no flow to size c₀ on
+            return
+        if need_c0:
+            fastest = float(abs(col.u_ms).max())
+            self._values["fluid.sound_speed"] = float(max(ROUGH_BED_MIN_SOUND_SPEED[scheme], math.ceil(10.0 * fastest)))
+        if need_u0:
+            ref = self._values["reference.mean_velocity"]
+            self._values["initial.velocity"] = float(ref) if ref > 0 else float(col.depth_averaged_velocity_ms)
+
+    def _column_if_solvable(self):
+        """The column model of a flume whose flow it describes (a rough bed, or no closure:
+        the laminar flow it warns of), None where it does not apply or finds no steady flow."""
+        v = self._values
+        if v["domain.kind"] != "flume" or self.gravity_vector()[0] + v["body_force.x"] <= 0:
+            return None
+        if not (v["bed.drag"] or v["bed.model"] != "drag" or v["turbulence.model"] == "none"):
+            return None
+        try:
+            return solve_case(self)
+        except (ValueError, RuntimeError):
+            return None
+
     # cross-field rules ----------------------------------------------------------------
     def _check_rules(self) -> None:
         v = self._values
@@ -464,15 +523,30 @@ class Case:
                 )
         start = v["statistics.start"]
         if start != "auto":
-            from .column import end_time  # the end time "auto" follows from the column model
-
             t_end = end_time(self)
             if start >= t_end:
                 raise CaseError(
                     f"statistics.start ({start:g} s) must be before time.t_end ({t_end:g} s): the statistics window would be empty"
                 )
-        c0, speed = v["fluid.sound_speed"], self.expected_speed()
+    def _check_speeds(self) -> None:
+        """Warnings of a flow that c₀ or the closure cannot carry as meant."""
+        v = self._values
+        c0, speed, what = v["fluid.sound_speed"], self.expected_speed(), "the expected flow speed"
+        col = self._column_if_solvable()
+        if col is not None:
+            fastest = float(abs(col.u_ms).max())
+            if fastest > speed:
+                speed, what = fastest, "the column model's largest speed"
+            h = float(col.y_m[-1]) - col.datum_m
+            reynolds = col.depth_averaged_velocity_ms * h / v["fluid.viscosity"] if v["fluid.viscosity"] > 0 else math.inf
+            if v["turbulence.model"] == "none" and reynolds > 2000:
+                self.warnings.append(
+                    f'turbulence.model = "none" in a flow of Reynolds number U h/ν = {reynolds:.3g} (the column model\'s U = {col.depth_averaged_velocity_ms:.3g} m/s '
+                    f'over h = {h * 1e3:.3g} mm): the model flow will be laminar, and far faster than a turbulent one (above U h/ν ≈ 2000); '
+                    f'turbulence.model = "mixing-length" is the validated closure'
+                )
         if speed > 0 and c0 < 10 * speed:
             self.warnings.append(
-                f"fluid.sound_speed ({c0:g} m/s) is below 10× the expected flow speed ({speed:.3g} m/s): density errors may exceed 1 %"
+                f"fluid.sound_speed ({c0:g} m/s) is below 10× {what} ({speed:.3g} m/s): density errors may exceed 1 %; "
+                f"fluid.sound_speed = {math.ceil(10 * speed):g} would do"
             )

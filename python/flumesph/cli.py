@@ -184,6 +184,8 @@ def _cmd_column(args: argparse.Namespace) -> int:
     case = Case.load(args.case)
     if args.sets:
         case = case.with_overrides(parse_sets(args.sets))
+    for warning in case.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
     if args.points < 2:
         raise CaseError(f"--points ({args.points}) must be at least 2")
     try:

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Sequence
 import numpy as np
 
 from . import _core
+from .errors import CaseError
 
 if TYPE_CHECKING:
     from .case import Case
@@ -136,7 +137,18 @@ def solve(params: ColumnParameters, n: int = 2000, rho: float = 1000.0) -> Colum
 def solve_many(params: Sequence[ColumnParameters], n: int = 2000, rho: float = 1000.0) -> list[ColumnSolution]:
     """`solve` for several parameter sets at once: the shooting runs on all of them together
     (rows of one array), which costs about what one set does. Each row's arithmetic is the
-    one-set arithmetic, so the solutions are those of `solve` to the bit."""
+    one-set arithmetic, so the solutions are those of `solve` to the bit. Trial surface
+    speeds far too high overflow on the way down, which only says they are too high: no
+    NumPy warning reaches the caller; a solution that is not finite is a CaseError."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _solve_many(params, n, rho)
+    for p, sol in zip(params, out):
+        if not (np.all(np.isfinite(sol.u_ms)) and math.isfinite(sol.depth_averaged_velocity_ms)):
+            raise _no_steady_flow(p, float(np.nanmax(np.abs(sol.u_ms))) if np.isfinite(sol.u_ms).any() else math.inf)
+    return out
+
+
+def _solve_many(params: Sequence[ColumnParameters], n: int, rho: float) -> list[ColumnSolution]:
     for p in params:
         if p.nu <= 0 and not p.turbulence and p.smagorinsky_length <= 0:
             raise ValueError("the column model needs a laminar viscosity or a turbulence closure")
@@ -197,7 +209,8 @@ def solve_many(params: Sequence[ColumnParameters], n: int = 2000, rho: float = 1
             break
         hi[low] *= 4.0
         if (hi > 1e6).any():
-            raise RuntimeError("column model: no surface velocity brackets u(0) = 0")
+            r = int(np.argmax(hi > 1e6))
+            raise _no_steady_flow(params[r], float(hi[r]))
     rows_m = np.arange(m)
     for _ in range(4):
         trial = np.stack([np.linspace(lo[r], hi[r], 33) for r in range(m)])
@@ -229,8 +242,22 @@ def solve_many(params: Sequence[ColumnParameters], n: int = 2000, rho: float = 1
 
 def solve_case(case: Case, n: int = 2000) -> ColumnSolution:
     """The steady column-model solution of a case. Raises ValueError where the model does
-    not apply (not a flume, no forcing, neither viscosity nor closure)."""
+    not apply (not a flume, no forcing, neither viscosity nor closure), CaseError where it
+    finds no steady flow."""
     return solve(ColumnParameters.from_case(case), n=n, rho=case["fluid.density"])
+
+
+def _no_steady_flow(p: ColumnParameters, fastest: float) -> CaseError:
+    """Why the column found no steady flow (or an overflowing one), in the case's fields."""
+    if not p.turbulence and p.smagorinsky_length <= 0:
+        cause = ('turbulence.model = "none" leaves only the laminar viscosity '
+                 f"fluid.viscosity = {p.nu:g} m²/s to carry the bed stress: set turbulence.model = \"mixing-length\"")
+    elif not p.drag:
+        cause = "nothing resists the flow but the closure over a smooth bed: set bed.drag = true for a bed of spheres"
+    else:
+        cause = (f"the bed drag (bed.drag_coefficient / bed.unit_width = {p.drag_coefficient / p.unit_width:.3g} 1/m) "
+                 f"and the closure do not hold the weight (g sin θ = {p.gx:.3g} m/s² over H = {p.depth:g} m)")
+    return CaseError(f"the column model finds no steady flow (surface speeds up to {fastest:.3g} m/s tried): {cause}")
 
 
 # the run protocol that follows from the column model ------------------------------------

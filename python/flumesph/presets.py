@@ -86,14 +86,6 @@ TABLE1 = {int(r["condition"]): r for r in _read_table("table1_flow_conditions.cs
 TABLE2 = {int(r["condition"]): r for r in _read_table("table2_water_surface.csv")}
 
 SPHERE_DIAMETER = 0.025  # m
-# The drag normalisation b (bed.unit_width), one value for all eight conditions: the drag
-# sees only C_d/b, so this is the one global constant of the model. With the paper's b = 1 m
-# the 1D column model (same closure and drag as the SPH) gives U 10-28 % above Table 1 in
-# every condition; the laboratory flume's width, 0.46 m, gives −5.9 … +8.4 % (exact depths).
-# 0.43 m is the value that makes the worst of the eight column errors least: −7.1 … +7.1 %
-# (conditions 4 and 6), against a floor of 5.78 % that Table 1 itself sets (conditions 4 and
-# 5 differ in slope alone, so any such model has U₅/U₄ = √1.5). docs/validation.md.
-UNIT_WIDTH = 0.43  # m
 DATUM_BELOW_TOP = 0.004  # m: the measurement datum y₀ is 4 mm below the sphere tops
 
 
@@ -112,38 +104,18 @@ def condition(n: int) -> Preset:
     }
     if n in TABLE2:
         reference["surface_sigma"] = float(TABLE2[n]["measured_sigma_mm"]) * 1e-3
+    # Only what is Table 1's: the geometry of the flume and its bed, and the measured data.
+    # The closure, the drag's constant and form, the numerics and the run protocol are those of
+    # every rough-bed flume under the scheme (schema.ROUGH_BED, Case._rough_bed_protocol).
     return Preset(
         f"Laboratory condition {n} (Table 1): h_w = {h_w * 1e3:g} mm, S₀ = {r['bed_slope']}, U = {U:g} m/s; "
         f"spheres D = 25 mm, h_d = {hd * 1e3:g} mm, mixing-length SPS, bed drag. Validated numerics at Δx 1.5 mm from the column profile, window T-2.5T (T = U/(2gS₀)).",
         {
             "name": f"condition-{n}",
             "domain": {"kind": "flume", "length": 0.2, "depth": round(depth, 9), "slope": float(r["bed_slope"])},
-            "fluid": {"viscosity": 1.0e-6, "sound_speed": 60.0},
-            # The modified DBC bed (6 layers) in both schemes, not the paper's DBC: DBC's
-            # wall-density ratchet takes ~1.8 Pa of a 1.8 Pa weight per bed area at the start
-            # and lifts the flow off the bed; with mdbc U is closer to Table 1 in all four
-            # conditions compared over 30 s at 3 mm (docs/validation.md). The paper's wall:
-            # --set numerics.boundary=dbc --set numerics.wall_layers=2.
-            "numerics": {"dx": 0.0015, "h_over_dx": 1.5, "cfl": 0.15, "xsph_epsilon": 0.0, "filter_interval": 30, "boundary": "mdbc", "wall_layers": 6},
-            "turbulence": {"model": "mixing-length", "kappa": 0.41, "lambda": 0.09},
-            "bed": {"drag": True, "sphere_diameter": SPHERE_DIAMETER, "roughness_height": round(hd, 9), "drag_coefficient": 0.8, "unit_width": UNIT_WIDTH, "datum_below_top": DATUM_BELOW_TOP},
-            "statistics": {"start": "auto"},
+            "bed": {"drag": True, "sphere_diameter": SPHERE_DIAMETER, "roughness_height": round(hd, 9), "datum_below_top": DATUM_BELOW_TOP},
             "reference": reference,
             "output": {"snapshot_interval": 1.0, "timeseries_interval": 0.05},
-        },
-        {
-            # From the column profile, the flow is within a few per cent of its steady state
-            # at once and relaxes on T = U/(2 g S₀): window T to 2.5T (condition 1's 9 s job
-            # over 0.8T-2.3T agrees with a 120 s run within 0.33 % in U, docs/validation.md).
-            # c₀ = 15 m/s gives the U of c₀ = 60 within 0.05 % with these numerics
-            # (docs/performance.md).
-            "validated": {"fluid": {"sound_speed": 15.0}, "initial": {"velocity": "column"}, "time": {"t_end": "auto"}},
-            "sphysics": {
-                "fluid": {"sound_speed": 60.0},
-                "numerics": {"kernel": "cubic-spline", "density_filter": "mls", "integrator": "predictor-corrector", "shifting": 0.0, "wall_offset": 0.0},
-                "initial": {"velocity": U},
-                "time": {"t_end": 120.0},
-            },
         },
     )
 

@@ -179,6 +179,54 @@ VALIDATED: dict[str, dict[str, Any]] = {
         "numerics.density_diffusion": "fourtakas",
     },
 }
+# The drag normalisation b (bed.unit_width) of a rough bed, one value for every flume: the drag
+# sees only C_d/b, so this is the one global constant of the model, calibrated on the 8
+# conditions with the column model (flumesph calibrate). With the paper's b = 1 m the column
+# gives U 10-28 % above Table 1 in every condition; the laboratory flume's width, 0.46 m,
+# gives −5.9 … +8.4 %; 0.43 m makes the worst of the eight least: −7.1 … +7.1 % (conditions 4
+# and 6), against a floor of 5.78 % that Table 1 itself sets (conditions 4 and 5 differ in
+# slope alone, so any such model has U₅/U₄ = √1.5). docs/validation.md. It saw D = 25 mm and
+# h_d/D = 0.32-0.4 only.
+UNIT_WIDTH = 0.43  # m
+
+# What a rough-bed flume (bed.drag on, or bed.model = "resolved") gets in the fields not given,
+# by scheme: the closure, the drag's global constant and form, and the run protocol with which
+# the 8 condition presets were validated (docs/validation.md). Applied to every such case, the
+# presets included: they add only Table 1's geometry and reference data. Two values follow
+# from the column model in case.py (`Case._rough_bed_protocol`): c₀ (validated: at least 10×
+# the column's largest speed, never below 15 m/s, which gives the U of c₀ = 60 within 0.05 %;
+# sphysics: the paper's 60 m/s, or 10× the column's largest speed if that is more) and the
+# paper's uniform start (sphysics: reference.mean_velocity, else the column's U).
+ROUGH_BED: dict[str, dict[str, Any]] = {
+    "validated": {
+        "turbulence.model": "mixing-length",
+        "bed.unit_width": UNIT_WIDTH,
+        # Δx changes the numerics, not the bed: the drag per unit bed area is that of
+        # Δx = 1.5 mm whatever Δx (the paper's form grows as 1/Δx: +17 % U at 3 mm)
+        "bed.drag_form": "resolution-independent",
+        # from the column profile the flow relaxes on T = U/(2 g S₀): window T to 2.5T
+        "initial.velocity": "column",
+        "time.t_end": "auto",
+        "statistics.start": "auto",
+    },
+    "sphysics": {
+        "turbulence.model": "mixing-length",
+        "bed.unit_width": UNIT_WIDTH,
+        "bed.drag_form": "paper",
+        # the modified DBC bed in both schemes, not the paper's DBC: DBC's wall-density
+        # ratchet takes ~1.8 Pa of a 1.8 Pa weight per bed area at the start and lifts the
+        # flow off the bed (docs/validation.md). The paper's wall: numerics.boundary = "dbc"
+        # with numerics.wall_layers = 2.
+        "numerics.boundary": "mdbc",
+        "numerics.wall_layers": 6,
+        # the paper's protocol: 120 s, statistics over the last 20 s
+        "time.t_end": 120.0,
+        "statistics.start": "auto",
+    },
+}
+# the lowest c₀ of each scheme's rule, m/s
+ROUGH_BED_MIN_SOUND_SPEED = {"validated": 15.0, "sphysics": 60.0}
+
 # What bed.model = "resolved" changes in the fields not given, in either scheme: the modified
 # DBC mirrors across flat wall lines only; over the curved walls the particle pressures
 # scatter 48 % of ρ₀gH around hydrostatic at 0.5 s without density diffusion and 0.6 % with

@@ -117,6 +117,20 @@ def stored(name: str) -> dict[str, np.ndarray]:
         return {k.replace("|", "/"): f[k] for k in f.files}
 
 
+def _derived_scale(key: str, want: dict[str, np.ndarray]) -> float:
+    """The rounding floor of a summary statistic that is a difference of fluctuations: a 95 %
+    interval is resolved to the rounding of its value (scale: the value), a drift in %/s over
+    the window to the rounding of U over the window's length (scale: 100 %/window)."""
+    name = key.rsplit("/", 1)[-1]
+    if name.endswith("_ci95_ms") or name.endswith("_ci95_mm"):
+        value = key.replace("_ci95_", "_")
+        return float(np.max(np.abs(want[value]))) if value in want else 0.0
+    if name.endswith("_drift_pct_per_s") and "summary/t_end_s" in want:
+        window = float(want["summary/t_end_s"][0] - want["summary/statistics_start_s"][0])
+        return 100.0 / window if window > 0 else 0.0
+    return 0.0
+
+
 def differences(got: dict[str, np.ndarray], want: dict[str, np.ndarray], rtol: float) -> list[str]:
     """The arrays of `got` farther than rtol of their scale from `want`'s, one line each."""
     speed = float(max(np.max(np.abs(want["particles/u"])), np.max(np.abs(want["particles/v"]))))
@@ -136,6 +150,7 @@ def differences(got: dict[str, np.ndarray], want: dict[str, np.ndarray], rtol: f
         scale = float(np.max(np.abs(b[finite]))) if finite.any() else 0.0
         if second_moment:
             scale = max(scale, speed * speed)
+        scale = max(scale, _derived_scale(k, want))
         err = float(np.max(np.abs(a[finite] - b[finite]))) if finite.any() else 0.0
         if err > rtol * max(scale, math.ulp(1.0)):
             bad.append(f"{k}: differs by {err:.3g} (scale {scale:.3g}, {err / max(scale, math.ulp(1.0)):.2g} of it)")
@@ -145,12 +160,12 @@ def differences(got: dict[str, np.ndarray], want: dict[str, np.ndarray], rtol: f
 # The 16- and 8-lane mixed loops differ in the order of their f32 sums: each force
 # evaluation's sums of ~30 terms differ by a few 2⁻²⁴ ≈ 6e-8 of their terms, up to 1.2e-6
 # of a rate's rms measured against f64 (tests/integration/numerics.rs asserts 1e-5 there).
-# Over this case's 34 steps the particle fields measured up to 1.3e-6 of their scale apart
-# (v; pressure 1.3e-7), and the worst output 5e-6: U's 95 % interval, 8e-7 m/s, a
-# difference of fluctuations. Held to 1e-4: 20 times the worst measured, and still 10
-# times below what a 0.1 % change of one term moves (1e-3). Both sides are fixed bits on
-# every CPU (one build), so the margin is for legitimate changes, not for machines.
-MIXED_RTOL = 1e-4
+# Over this case's 34 steps the outputs measured up to 1.2e-6 of their scale apart (v;
+# pressure 1.7e-7; the 95 % intervals and drifts of the summary on the scale of their
+# rounding floor, `_derived_scale`). Held to 1e-5: 8 times the worst measured, and 100 times
+# below what a 0.1 % change of one term moves (1e-3). Both sides are fixed bits on every CPU
+# (one build), so the margin is for legitimate changes, not for machines.
+MIXED_RTOL = 1e-5
 
 
 def test_the_mixed_lane_widths_agree_to_f32_rounding(tmp_path):

@@ -106,7 +106,7 @@ def test_column_drag_forms_and_resolution():
     resolution-independent form does not depend on Δx at all (and equals the paper's at
     Δx = 1.5 mm)."""
     base = Case.preset("condition-1")
-    paper = [solve_case(base.with_overrides({"numerics.dx": dx})).depth_averaged_velocity_ms for dx in (0.0015, 0.002, 0.003)]
+    paper = [solve_case(base.with_overrides({"numerics.dx": dx, "bed.drag_form": "paper"})).depth_averaged_velocity_ms for dx in (0.0015, 0.002, 0.003)]
     ri = [solve_case(base.with_overrides({"numerics.dx": dx, "bed.drag_form": "resolution-independent", "domain.depth": 0.045})).depth_averaged_velocity_ms
           for dx in (0.0015, 0.003)]
     assert paper[0] < paper[1] < paper[2]
