@@ -83,4 +83,6 @@ def test_a_condition_runs_the_validated_recipe_and_the_paper_is_one_switch_away(
     assert (v["numerics"]["scheme"], v["numerics"]["kernel"], v["numerics"]["integrator"], v["initial"]["velocity"]) == ("validated", "wendland-c2", "verlet", "column")
     assert (p["numerics"]["scheme"], p["numerics"]["kernel"], p["numerics"]["integrator"], p["initial"]["velocity"]) == ("sphysics", "cubic-spline", "predictor-corrector", 0.26)
     assert (v["fluid"]["sound_speed"], p["fluid"]["sound_speed"]) == (15.0, 60.0)
+    # the same bed but for the drag's form: the validated one does not grow as 1/Δx
+    assert (v["bed"].pop("drag_form"), p["bed"].pop("drag_form")) == ("resolution-independent", "paper")
     assert v["domain"] == p["domain"] and v["bed"] == p["bed"] and v["reference"] == p["reference"]
