@@ -76,11 +76,7 @@ keep() {  # copy what the table needs and what a later `start` resumes from
 }
 
 case "${1:-status}" in
-  start)
-    mkdir -p "$RUNS" && rm -rf "$FROZEN" && cp -r python "$FROZEN" && find "$FROZEN" -name __pycache__ -prune -exec rm -rf {} +
-    nohup bash "$0" queue "${QUEUE_A[@]}" > "$RUNS/queue_a.log" 2>&1 &
-    nohup bash "$0" queue "${QUEUE_B[@]}" > "$RUNS/queue_b.log" 2>&1 &
-    echo "started; logs in $RUNS/queue_{a,b}.log" ;;
+  start) start_queues "$0" ;;
   queue) shift; queue "$@" ;;
   stop)
     pkill -TERM -f "bash $0 queue" ; pkill -TERM -f "flumesph run.*$RUNS" ; sleep 20

@@ -20,3 +20,14 @@ keep_run() {
     cp "$newest" "$to/checkpoint/"
   fi
 }
+
+# start_queues SCRIPT: a frozen copy of the package (python/flumesph with its built extension)
+# in $FROZEN, so that edits made while the runs go cannot reach one half-way (a module imported
+# late, at the first checkpoint, would otherwise be the edited one), then SCRIPT's two queues
+# ($QUEUE_A, $QUEUE_B) in the background, logs in $RUNS
+start_queues() {
+  mkdir -p "$RUNS" && rm -rf "$FROZEN" && cp -r python "$FROZEN" && find "$FROZEN" -name __pycache__ -prune -exec rm -rf {} +
+  nohup bash "$1" queue "${QUEUE_A[@]}" > "$RUNS/queue_a.log" 2>&1 &
+  nohup bash "$1" queue "${QUEUE_B[@]}" > "$RUNS/queue_b.log" 2>&1 &
+  echo "started; logs in $RUNS/queue_{a,b}.log"
+}

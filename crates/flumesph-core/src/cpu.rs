@@ -39,8 +39,12 @@ impl Isa {
     }
 
     /// Whether this CPU (and its operating system, which must save the wide registers)
-    /// runs code compiled for this instruction set.
+    /// runs code compiled for this instruction set, and the process allows it (`cap`).
     pub fn supported(self) -> bool {
+        self <= cap() && self.in_hardware()
+    }
+
+    fn in_hardware(self) -> bool {
         match self {
             Isa::Portable => true,
             #[cfg(target_arch = "x86_64")]
@@ -68,15 +72,15 @@ impl Isa {
         match pinned {
             None => Ok(Isa::best()),
             Some(isa) if isa.supported() => Ok(isa),
-            Some(isa) => Err(crate::CoreError::config(
-                "numerics.pair_loop",
-                format!(
-                    "\"{}\" needs {}, which this CPU lacks; it runs: auto, {}",
-                    isa.name(),
-                    isa.needs(),
-                    Isa::available().iter().map(|i| i.name()).collect::<Vec<_>>().join(", ")
-                ),
-            )),
+            Some(isa) => {
+                let why = if isa.in_hardware() {
+                    format!("is above FLUMESPH_PAIR_LOOP_CAP = {}", cap().name())
+                } else {
+                    format!("needs {}, which this CPU lacks", isa.needs())
+                };
+                let runs = Isa::available().iter().map(|i| i.name()).collect::<Vec<_>>().join(", ");
+                Err(crate::CoreError::config("numerics.pair_loop", format!("\"{}\" {why}; this process runs: auto, {runs}", isa.name())))
+            }
         }
     }
 
@@ -87,6 +91,16 @@ impl Isa {
             Isa::Avx512 => "AVX-512F, AVX2 and FMA",
         }
     }
+}
+
+/// The most the process may use: `FLUMESPH_PAIR_LOOP_CAP` (portable, avx2 or avx512; read
+/// once), else no cap. It lets one machine run everything as a CPU with less would, such as
+/// the test suite as on an AVX2-only machine (`FLUMESPH_PAIR_LOOP_CAP=avx2 make test`).
+pub fn cap() -> Isa {
+    static CAP: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+    *CAP.get_or_init(|| {
+        std::env::var("FLUMESPH_PAIR_LOOP_CAP").ok().and_then(|v| Isa::from_name(v.trim())).unwrap_or(Isa::Avx512)
+    })
 }
 
 #[cfg(test)]
