@@ -297,6 +297,9 @@ FIGURES = [
     ("fig15_surface_pdf.png", fig15), ("fig16_space_time.png", fig16), ("fig17_cross_correlation.png", fig17),
 ]
 
+# The outputs a report draws on beyond case.toml and summary.json: each may be absent.
+OPTIONAL_FILES = ("timeseries.csv", "profiles.csv", "stats.nc", "surface.nc")
+
 ROWS = [
     ("depth_averaged_velocity_ms", "Depth-averaged velocity U", "m/s", "reference.mean_velocity", 1.0),
     ("depth_averaged_velocity_ci95_ms", "± half-width of U's 95 % interval (autocorrelation-corrected)", "m/s", None, 1.0),
@@ -458,7 +461,10 @@ def write_report(directory: str | Path, measured: str | Path | None = None, comp
     s = run.summary
     info = f"{html.escape(run.case.name)}: {s['n_fluid']} fluid + {s['n_wall']} wall particles, Δx = {run.case['numerics.dx'] * 1e3:g} mm, numerics.scheme = {run.case['numerics.scheme']}, t = 0-{s['t_end_s']:.3g} s, {s['steps']} steps, {s['wall_time_s']:.0f} s wall, status {s['status']}"
     imgs = "\n".join(f'<figure><img src="{m}" alt="{m}"><figcaption>{m}</figcaption></figure>' for m in made)
-    page = html_page(f"flumesph report: {run.case.name}", f"""
+    absent = [n for n in OPTIONAL_FILES if not (run.dir / n).exists()]
+    left_out = (f'<p class="warning">Not in {html.escape(str(run.dir))}: {", ".join(absent)}. The figures and numbers that need '
+                f'{"it" if len(absent) == 1 else "them"} are left out (a run writes profiles.csv and stats.nc once its statistics window has begun).</p>') if absent else ""
+    page = html_page(f"flumesph report: {run.case.name}", f"""{left_out}
 <ul class="headline">{''.join(f"<li>{html.escape(line)}</li>" for line in headline(run))}</ul>
 <p>{info}</p>
 <h2>Numbers</h2>

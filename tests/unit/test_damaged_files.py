@@ -184,3 +184,14 @@ def test_the_sweep_report_leaves_out_a_damaged_run_and_says_so(tmp_path):
     page = (out / "report" / "index.html").read_text()
     assert "Left out of this report" in page and "stats.nc" in page
     assert (runs[1] / "report" / "index.html").exists()
+
+
+@pytest.mark.parametrize("name", ["stats.nc", "surface.nc", "profiles.csv", "timeseries.csv"])
+def test_a_report_without_one_of_its_files_says_so_at_the_top(finished_run, tmp_path, name):
+    run = copy_run(finished_run, tmp_path / "run")
+    (run / name).unlink()
+    code, lines = cli_in_process("report", str(run))
+    assert code == 0 and not [l for l in lines if l.startswith("error")], lines
+    page = (run / "report" / "index.html").read_text()
+    top = page[page.index("<body"):page.index('<ul class="headline">')]
+    assert f"Not in {run}: {name}." in top
