@@ -161,7 +161,9 @@ class Simulation:
             for stale in [*directory.glob(".*.tmp"), *directory.glob("snapshots/.*.tmp")]:
                 stale.unlink(missing_ok=True)
             (directory / "snapshots").mkdir(exist_ok=True)  # a user may have deleted the snapshots to save space
-            sim = cls(stored, out=directory, _resume=True, _lock=lock)
+            # the solver takes the thread settings asked (the same bits on any thread count)
+            threads = {k: asked[k] for k in ("numerics.threads", "numerics.adaptive_threads")}
+            sim = cls(stored.with_overrides(threads), out=directory, _resume=True, _lock=lock)
             _, sim.resume_warnings = read_latest(sim, directory / "checkpoint")
             if asked != stored:
                 sim.case = asked

@@ -178,3 +178,18 @@ def test_api_checkpoint_round_trip(tmp_path):
     pa, pb = a.particles(), b.particles()
     for k in ("x", "y", "u", "v", "rho", "p"):
         assert np.array_equal(pa[k], pb[k]), k
+
+
+def test_a_resumed_run_takes_the_thread_count_asked_and_keeps_its_bits(tmp_path):
+    case = Case.preset("incline").with_overrides({"time.t_end": 0.004, "numerics.threads": 1, "output.timeseries_interval": 0.0005})
+    a = Simulation(case, out=tmp_path / "a")
+    a.advance_to(0.002)
+    a.checkpoint()
+    a._lock.release()
+    b = Simulation.load(tmp_path / "a", overrides={"numerics.threads": 2})
+    assert (b._solver.threads, b.case["numerics.threads"]) == (2, 2)
+    ref = Simulation(case)
+    ref.advance_to(0.004)
+    b.advance_to(0.004)
+    for k in ("x", "y", "u", "v", "rho", "p"):
+        assert np.array_equal(b.particles()[k], ref.particles()[k]), k
