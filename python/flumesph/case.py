@@ -18,6 +18,7 @@ import tomli_w
 
 from .column import end_time, solve_case
 from .errors import CaseError
+from .presets import PRESETS
 from .schema import BY_KEY, FIELDS, RESOLVED_BED, ROUGH_BED, ROUGH_BED_MIN_SOUND_SPEED, SECTIONS, VALIDATED, Field
 
 
@@ -173,18 +174,12 @@ def _check_field(f: Field, value: Any) -> Any:
 
 def _preset_name(name: Any, what: str) -> str:
     """`name` if it is a built-in case, else a CaseError with the nearest name."""
-    from .presets import PRESETS
-
     if isinstance(name, str) and name in PRESETS:
         return name
     close = difflib.get_close_matches(name, list(PRESETS), n=1) if isinstance(name, str) else []
     hint = f'; did you mean "{close[0]}"?' if close else ""
     prefix = f'unknown {what} "{name}"' if isinstance(name, str) else f"{what} ({_fmt(name)}) must be the name of a preset"
-    return _raise(CaseError(f"{prefix}{hint} (see `flumesph presets`)"))
-
-
-def _raise(e: Exception):
-    raise e
+    raise CaseError(f"{prefix}{hint} (see `flumesph presets`)")
 
 
 class Case:
@@ -192,9 +187,10 @@ class Case:
 
     def __init__(self, data: Mapping[str, Any] | None = None, *, preset: str | None = None):
         """`data`: the fields given (nested by section or dotted); `preset`: the name of the
-        built-in case they sit on. Each field resolves to the first of: `data`; the preset's
-        values for the scheme; the preset's common values; the scheme's defaults for the
-        domain kind (schema.VALIDATED); the schema default."""
+        built-in case they sit on (also `base` in `data`). Each field resolves to the first of:
+        `data`; the preset's values; the scheme's recipe for a rough-bed flume
+        (schema.ROUGH_BED, with c₀ and the paper's start from the column model); the scheme's
+        defaults for the domain kind (schema.VALIDATED); the schema default."""
         if data is not None and not isinstance(data, Mapping):
             raise CaseError(f"a case ({_fmt(data)}) must be a table of sections and fields, such as {{'domain': {{'depth': 0.046}}}}")
         given = _flatten(data or {})
@@ -209,12 +205,8 @@ class Case:
             raise CaseError(f'unknown case key "{k}"{_suggest(k)}')
         layers: list[dict[str, Any]] = []
         base: dict[str, Any] = {}
-        variants: dict[str, dict[str, Any]] = {}
         if preset is not None:
-            from .presets import PRESETS
-
             base = _flatten(PRESETS[preset].data)
-            variants = {k: _flatten(v) for k, v in PRESETS[preset].schemes.items()}
         pick = lambda key: given.get(key, base.get(key, BY_KEY[key].default))  # noqa: E731
         scheme = _check_field(BY_KEY["numerics.scheme"], pick("numerics.scheme"))
         kind = _check_field(BY_KEY["domain.kind"], pick("domain.kind"))
@@ -223,8 +215,8 @@ class Case:
             layers.append(VALIDATED[kind])
         if rough:
             layers.append(ROUGH_BED[scheme])
-        layers += [base, variants.get(scheme, {}), given]
-        explicit = {**base, **variants.get(scheme, {}), **given}
+        layers += [base, given]
+        explicit = {**base, **given}
         values = {f.key: copy.deepcopy(f.default) for f in FIELDS}
         for layer in layers:
             for k, v in layer.items():
@@ -278,8 +270,6 @@ class Case:
     @classmethod
     def load(cls, spec: str) -> "Case":
         """A preset name or a path to a TOML file."""
-        from .presets import PRESETS
-
         if spec in PRESETS:
             return cls.preset(spec)
         if spec.endswith(".toml") or Path(spec).exists():
@@ -528,6 +518,7 @@ class Case:
                 raise CaseError(
                     f"statistics.start ({start:g} s) must be before time.t_end ({t_end:g} s): the statistics window would be empty"
                 )
+
     def _check_speeds(self) -> None:
         """Warnings of a flow that c₀ or the closure cannot carry as meant."""
         v = self._values

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -11,12 +11,11 @@ DATA = Path(__file__).resolve().parent / "data"
 
 @dataclass(frozen=True)
 class Preset:
-    """`data`: the values of every scheme; `schemes`: what numerics.scheme adds on top
-    (the numerics and protocol that differ between "validated" and "sphysics")."""
+    """`data`: the preset's own values, on top of what the scheme gives every case of its
+    kind (schema.VALIDATED, schema.ROUGH_BED)."""
 
     description: str
     data: dict[str, Any]
-    schemes: dict[str, dict[str, Any]] = field(default_factory=dict)
 
 
 PRESETS: dict[str, Preset] = {
