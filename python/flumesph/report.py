@@ -14,8 +14,8 @@ from . import analysis as an
 from .case import Case
 from .column import solve_case
 from .errors import OutputError
-from .output import read_vtp, write_atomic
-from .rundir import read_case, read_csv, read_netcdf, read_summary
+from .output import write_atomic
+from .rundir import read_case, read_csv, read_netcdf, read_snapshot, read_summary
 from .validation import bed_stress, flow_scales, stress_budget, stress_shares
 
 
@@ -52,7 +52,7 @@ class Run:
 
     def last_snapshot(self):
         snaps = sorted((self.dir / "snapshots").glob("particles_*.vtp"))
-        return read_vtp(snaps[-1]) if snaps else None
+        return read_snapshot(snaps[-1]) if snaps else None
 
 
 def _u_star(run: Run) -> float:

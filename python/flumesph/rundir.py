@@ -103,3 +103,22 @@ def read_netcdf(directory: Path, name: str):
         return xr.load_dataset(path)
     except Exception as e:  # noqa: BLE001 - the NetCDF/HDF5 backends raise many kinds on a damaged file
         raise damaged(path, "not a readable NetCDF file (truncated or garbled?)", e) from None
+
+
+def read_snapshot(path: Path) -> dict[str, Any]:
+    """A particle snapshot (snapshots/particles_*.vtp) as `output.read_vtp` reads it; every
+    array the same length as the points."""
+    from .output import read_vtp
+
+    path = Path(path)
+    if path.stat().st_size == 0:
+        raise damaged(path, "an empty file", "zero length")
+    try:
+        snap = read_vtp(path)
+    except (OSError, UnicodeDecodeError, ValueError, KeyError) as e:
+        raise damaged(path, "not a readable VTK particle file", e) from None
+    n = len(snap.get("points", ()))
+    short = [k for k, v in snap.items() if k != "time" and len(v) != n]
+    if n == 0 or short:
+        raise damaged(path, "a particle file cut off or garbled", f"{n} points" + (f", {short[0]} of another length" if short else ""))
+    return snap

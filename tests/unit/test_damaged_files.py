@@ -195,3 +195,12 @@ def test_a_report_without_one_of_its_files_says_so_at_the_top(finished_run, tmp_
     page = (run / "report" / "index.html").read_text()
     top = page[page.index("<body"):page.index('<ul class="headline">')]
     assert f"Not in {run}: {name}." in top
+
+
+@pytest.mark.parametrize("damage", ["cut-in-half", "random-bytes", "zero-length"])
+def test_report_on_a_damaged_last_snapshot_names_it(finished_run, tmp_path, damage):
+    run = copy_run(finished_run, tmp_path / "run")
+    last = sorted((run / "snapshots").glob("particles_*.vtp"))[-1]
+    last.write_bytes(DAMAGES[damage](last.read_bytes()))
+    code, lines = cli_in_process("report", str(run))
+    assert code == 2 and len(lines) == 1 and last.name in lines[0] and "cannot be read" in lines[0], lines
