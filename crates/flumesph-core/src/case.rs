@@ -93,13 +93,9 @@ pub struct Numerics {
     pub adaptive_threads: bool,
     pub threads: usize,
     pub precision: Precision,
-    /// "auto", or an instruction set of cpu::Isa.
-    #[serde(default = "auto")]
-    pub pair_loop: String,
-}
-
-fn auto() -> String {
-    "auto".into()
+    /// "auto" (None) or an instruction set (cpu::Isa::from_setting).
+    #[serde(default, deserialize_with = "crate::cpu::Isa::deserialize_setting")]
+    pub pair_loop: Option<crate::cpu::Isa>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -264,7 +260,7 @@ impl Case {
             threads: n.threads,
             adaptive_threads: n.adaptive_threads,
             precision: n.precision,
-            pair_loop: crate::cpu::Isa::from_name(&n.pair_loop),
+            pair_loop: n.pair_loop,
         }
     }
 }

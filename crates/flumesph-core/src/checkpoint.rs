@@ -122,16 +122,13 @@ fn digest(bytes: &[u8]) -> u64 {
 /// no such list.
 const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None"), ("origin", "0.0"), ("pair_loop", "None")];
 
-/// The digested text: the configuration's Debug text with the thread settings normalised and
+/// The digested text: the configuration's Debug text `without_run_settings` and
 /// the `ADDED_FIELDS` that hold their neutral value removed.
 fn config_text(config: &crate::config::SolverConfig) -> String {
     // Those versions received the configuration as JSON text, parsed by serde_json's default
     // (not always correctly rounded) float parser: parse the shortest decimal form the same way.
     let json = serde_json::to_string(config).expect("a SolverConfig serialises");
-    let mut c: SolverConfig = serde_json::from_str(&json).expect("a SolverConfig reads back");
-    c.threads = 0; // the thread count and the pair loop may change between save and restore
-    c.adaptive_threads = true;
-    c.pair_loop = None;
+    let c = without_run_settings(serde_json::from_str(&json).expect("a SolverConfig reads back"));
     // Debug prints every float in its shortest round-trip form, so equal configs give equal text.
     // the fields removed since, at the value they always held
     let mut text = format!("{c:?}").replacen(", total_depth: ", ", datum: 0.0, total_depth: ", 1);
@@ -142,18 +139,23 @@ fn config_text(config: &crate::config::SolverConfig) -> String {
     text
 }
 
+/// The configuration with the settings that may change between save and restore (the same
+/// bits either way: the thread count, the adaptive pool, the pair loop's instruction set in f64)
+/// at their defaults, for the digest and the stored copy alike.
+fn without_run_settings(mut c: SolverConfig) -> SolverConfig {
+    c.threads = 0;
+    c.adaptive_threads = true;
+    c.pair_loop = None;
+    c
+}
+
 fn config_digest(solver: &Solver) -> u64 {
     digest(config_text(&solver.config).as_bytes())
 }
 
-/// The configuration as written into a checkpoint: the thread settings, which may change
-/// between save and restore (same bits on any thread count), normalised.
+/// The configuration as written into a checkpoint, `without_run_settings`.
 fn stored_config(config: &SolverConfig) -> serde_json::Value {
-    let mut c = config.clone();
-    c.threads = 0;
-    c.adaptive_threads = true;
-    c.pair_loop = None;
-    serde_json::to_value(&c).expect("a SolverConfig serialises")
+    serde_json::to_value(without_run_settings(config.clone())).expect("a SolverConfig serialises")
 }
 
 /// The first field (dotted path) where two configurations differ, with both values.

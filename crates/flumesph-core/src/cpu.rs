@@ -38,6 +38,22 @@ impl Isa {
         Isa::ALL.into_iter().find(|i| i.name() == name)
     }
 
+    /// A `numerics.pair_loop` setting: "auto" (None: this CPU's best) or an instruction set.
+    pub fn from_setting(setting: &str) -> Result<Option<Isa>, crate::CoreError> {
+        match setting {
+            "auto" => Ok(None),
+            name => Isa::from_name(name)
+                .map(Some)
+                .ok_or_else(|| crate::CoreError::config("numerics.pair_loop", format!("\"{name}\" is not auto, portable, avx2 or avx512"))),
+        }
+    }
+
+    /// `from_setting` for serde: a case's `numerics.pair_loop`.
+    pub(crate) fn deserialize_setting<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<Isa>, D::Error> {
+        let setting = <String as Deserialize>::deserialize(d)?;
+        Isa::from_setting(&setting).map_err(serde::de::Error::custom)
+    }
+
     /// Whether this CPU (and its operating system, which must save the wide registers)
     /// runs code compiled for this instruction set, and the process allows it (`cap`).
     pub fn supported(self) -> bool {
@@ -116,6 +132,9 @@ mod tests {
             assert_eq!(serde_json::to_string(&isa).unwrap(), format!("\"{}\"", isa.name()));
         }
         assert_eq!(Isa::resolve(None), Ok(Isa::best()));
+        assert_eq!(Isa::from_setting("auto"), Ok(None));
+        assert_eq!(Isa::from_setting("avx2"), Ok(Some(Isa::Avx2)));
+        assert!(Isa::from_setting("sse9").is_err());
         for isa in Isa::ALL {
             let r = Isa::resolve(Some(isa));
             assert_eq!(r.is_ok(), isa.supported(), "{isa:?}: {r:?}");

@@ -279,11 +279,7 @@ fn pair_loop(precision: &str, setting: &str) -> PyResult<&'static str> {
         "mixed" => Precision::Mixed,
         other => return Err(PyValueError::new_err(format!("numerics.precision: \"{other}\" is not f64 or mixed"))),
     };
-    let pinned = match setting {
-        "auto" => None,
-        name => Some(Isa::from_name(name).ok_or_else(|| PyValueError::new_err(format!("numerics.pair_loop: \"{name}\" is not auto, portable, avx2 or avx512")))?),
-    };
-    let isa = Isa::resolve(pinned).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let isa = Isa::from_setting(setting).and_then(Isa::resolve).map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(flumesph_core::forces::pair_loop_name(precision, isa))
 }
 

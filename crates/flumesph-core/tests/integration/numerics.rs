@@ -5,6 +5,7 @@ use flumesph_core::config::{DiffusionKind, IntegratorKind, KernelKind, Turbulenc
 use flumesph_core::cpu::Isa;
 use flumesph_core::forces::{self, PairData, PairParams};
 use flumesph_core::geometry::{GeometrySpec, InitialVelocity};
+use flumesph_core::neighbours::NeighbourList;
 use flumesph_core::{ParticleKind, Particles, Real, Solver, SolverConfig};
 
 use crate::common::*;
@@ -19,6 +20,22 @@ fn rms(v: impl Iterator<Item = Real>) -> Real {
 /// Every rate field of a particle, for exact comparisons.
 fn rate_fields(r: &forces::Rates) -> [Real; 13] {
     [r.ax, r.ay, r.drho, r.vx, r.vy, r.grad[0], r.grad[1], r.grad[2], r.grad[3], r.div_r, r.mu_max, r.shift[0], r.shift[1]]
+}
+
+/// The rates of every particle from the pair loop compiled for `isa` (one this CPU runs).
+fn forced_rates<D: PairData + ?Sized>(pv: &PairParams, list: &NeighbourList, data: &D, isa: Isa) -> Vec<forces::Rates> {
+    let mut r = Vec::new();
+    let f = D::fluid_fn_for(pv, isa).expect("a loop this CPU runs");
+    forces::evaluate_with(pv, list, data, f, &mut r);
+    r
+}
+
+/// Every rate of every particle equal to the bit.
+fn assert_same_bits(a: &[forces::Rates], b: &[forces::Rates], what: &str) {
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let (x, y) = (rate_fields(x), rate_fields(y));
+        assert!(x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits()), "{what}: particle {i} differs: {x:?} against {y:?}");
+    }
 }
 
 #[test]
@@ -42,17 +59,9 @@ fn every_f64_loop_this_cpu_runs_gives_the_same_bits() {
             let mut extras = params;
             (extras.xsph_epsilon, extras.shift_ah, extras.shift_continuity) = (0.5, 0.5 * dx * dx, true);
             for (terms, pv) in [("laminar+sps+diffusion", params), ("artificial+tensile", art), ("xsph+shift", extras)] {
-                let mut portable = Vec::new();
-                let f = <[forces::NeighbourData] as PairData>::fluid_fn_for(&pv, Isa::Portable).expect("the portable loop runs everywhere");
-                forces::evaluate_with(&pv, &list, &data[..], f, &mut portable);
+                let portable = forced_rates(&pv, &list, &data[..], Isa::Portable);
                 for &isa in &isas[1..] {
-                    let mut wide = Vec::new();
-                    let f = <[forces::NeighbourData] as PairData>::fluid_fn_for(&pv, isa).expect("an available loop");
-                    forces::evaluate_with(&pv, &list, &data[..], f, &mut wide);
-                    for (i, (w, l)) in wide.iter().zip(&portable).enumerate() {
-                        let (w, l) = (rate_fields(w), rate_fields(l));
-                        assert!(w.iter().zip(&l).all(|(a, b)| a.to_bits() == b.to_bits()), "{isa:?} {kind:?} periodic={periodic} {terms}: particle {i} differs: {w:?} against {l:?}");
-                    }
+                    assert_same_bits(&forced_rates(&pv, &list, &data[..], isa), &portable, &format!("{isa:?} {kind:?} periodic={periodic} {terms}"));
                 }
             }
         }
@@ -87,17 +96,8 @@ fn the_eight_lane_mixed_loops_give_the_same_bits() {
             for (terms, pv) in [("laminar+sps+diffusion", params), ("artificial+tensile", art), ("shift in the continuity", shifted)] {
                 let mut d32 = forces::mixed::MixedData::default();
                 forces::mixed::pack(&p, s.eos(), &mut d32, pv.shift_rho());
-                let run = |isa: Isa| {
-                    let mut r = Vec::new();
-                    let f = <forces::mixed::MixedData as PairData>::fluid_fn_for(&pv, isa).expect("an available loop");
-                    forces::evaluate_with(&pv, &list, &d32, f, &mut r);
-                    r
-                };
-                let (portable, avx2) = (run(Isa::Portable), run(Isa::Avx2));
-                for (i, (a, b)) in avx2.iter().zip(&portable).enumerate() {
-                    let (a, b) = (rate_fields(a), rate_fields(b));
-                    assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "{kind:?} periodic={periodic} {terms}: particle {i} differs: {a:?} against {b:?}");
-                }
+                let (portable, avx2) = (forced_rates(&pv, &list, &d32, Isa::Portable), forced_rates(&pv, &list, &d32, Isa::Avx2));
+                assert_same_bits(&avx2, &portable, &format!("{kind:?} periodic={periodic} {terms}"));
             }
         }
     }
@@ -131,12 +131,7 @@ fn mixed_precision_matches_the_f64_reference() {
                 // Every loop this CPU runs (portable, AVX2, AVX-512), whichever `evaluate` picked.
                 let forced: Vec<(Isa, Vec<forces::Rates>)> = Isa::available()
                     .into_iter()
-                    .map(|isa| {
-                        let mut r = Vec::new();
-                        let f = <forces::mixed::MixedData as PairData>::fluid_fn_for(&pv, isa).expect("an available loop");
-                        forces::evaluate_with(&pv, &list, &d32, f, &mut r);
-                        (isa, r)
-                    })
+                    .map(|isa| (isa, forced_rates(&pv, &list, &d32, isa)))
                     .collect();
                 let mut loops = vec![("fluid_fn", &r32)];
                 loops.extend(forced.iter().map(|(isa, r)| (isa.name(), r)));
