@@ -172,6 +172,11 @@ def _check_field(f: Field, value: Any) -> Any:
     raise AssertionError(f"unknown field kind {f.kind}")
 
 
+def _sphere_bed(kind: str, drag: bool, model: str) -> bool:
+    """A flume with a bed of spheres, as a drag term or resolved (`Case.sphere_bed`)."""
+    return kind == "flume" and (bool(drag) or model == "resolved")
+
+
 def _preset_name(name: Any, what: str) -> str:
     """`name` if it is a built-in case, else a CaseError with the nearest name."""
     if isinstance(name, str) and name in PRESETS:
@@ -210,7 +215,7 @@ class Case:
         pick = lambda key: given.get(key, base.get(key, BY_KEY[key].default))  # noqa: E731
         scheme = _check_field(BY_KEY["numerics.scheme"], pick("numerics.scheme"))
         kind = _check_field(BY_KEY["domain.kind"], pick("domain.kind"))
-        rough = kind == "flume" and (bool(_check_field(BY_KEY["bed.drag"], pick("bed.drag"))) or pick("bed.model") != "drag")
+        rough = _sphere_bed(kind, _check_field(BY_KEY["bed.drag"], pick("bed.drag")), _check_field(BY_KEY["bed.model"], pick("bed.model")))
         if scheme == "validated":
             layers.append(VALIDATED[kind])
         if rough:
@@ -359,7 +364,7 @@ class Case:
     @property
     def sphere_bed(self) -> bool:
         """Whether the flume has a bed of spheres, as a drag term or resolved."""
-        return self["domain.kind"] == "flume" and (self["bed.drag"] or self["bed.model"] == "resolved")
+        return _sphere_bed(self["domain.kind"], self["bed.drag"], self["bed.model"])
 
     @property
     def roughness_top(self) -> float:
@@ -427,7 +432,7 @@ class Case:
         v = self._values
         if v["domain.kind"] != "flume" or self.gravity_vector()[0] + v["body_force.x"] <= 0:
             return None
-        if not (v["bed.drag"] or v["bed.model"] != "drag" or v["turbulence.model"] == "none"):
+        if not (self.sphere_bed or v["turbulence.model"] == "none"):
             return None
         try:
             return solve_case(self)

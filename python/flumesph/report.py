@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis as an
-from .case import Case
 from .column import solve_case
 from .errors import OutputError
 from .output import write_atomic
@@ -34,8 +33,6 @@ class Run:
 
     def __init__(self, directory: Path):
         self.dir = Path(directory)
-        if not (self.dir / "summary.json").exists() or not (self.dir / "case.toml").exists():
-            raise OutputError(f"{self.dir} is not a run directory (needs case.toml and summary.json)")
         self.case = read_case(self.dir)
         self.summary = read_summary(self.dir)
 

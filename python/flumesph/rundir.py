@@ -11,7 +11,9 @@ import json
 from pathlib import Path
 from typing import Any
 
+from .case import Case
 from .errors import CaseError, OutputError
+from .output import read_vtp
 
 
 def damaged(path: Path, what: str, error: BaseException | str) -> OutputError:
@@ -37,8 +39,6 @@ def _whole_text(path: Path) -> None:
 
 def read_case(directory: Path):
     """DIR/case.toml as a Case."""
-    from .case import Case
-
     path = Path(directory) / "case.toml"
     if not path.exists():
         raise OutputError(f"{directory} is not a run directory: it has no case.toml")
@@ -108,8 +108,6 @@ def read_netcdf(directory: Path, name: str):
 def read_snapshot(path: Path) -> dict[str, Any]:
     """A particle snapshot (snapshots/particles_*.vtp) as `output.read_vtp` reads it; every
     array the same length as the points."""
-    from .output import read_vtp
-
     path = Path(path)
     if path.stat().st_size == 0:
         raise damaged(path, "an empty file", "zero length")

@@ -128,8 +128,9 @@ class Simulation:
         return path
 
     # Fields that may change when a run is resumed: they do not touch the state already
-    # computed (every thread count gives the same bits, so the thread settings are free too).
-    RESUMABLE_CHANGES = ("time.t_end", "output.snapshot_interval", "output.timeseries_interval", "output.checkpoint_interval", "numerics.threads", "numerics.adaptive_threads")
+    # computed (every thread count gives the same bits, so the thread settings are free too,
+    # and so is the pair loop's instruction set: the same bits in f64).
+    RESUMABLE_CHANGES = ("time.t_end", "output.snapshot_interval", "output.timeseries_interval", "output.checkpoint_interval", "numerics.threads", "numerics.adaptive_threads", "numerics.pair_loop")
 
     @classmethod
     def load(cls, directory: str | Path, *, case: Case | None = None, overrides: Mapping[str, Any] | None = None) -> "Simulation":
@@ -161,12 +162,11 @@ class Simulation:
             for stale in [*directory.glob(".*.tmp"), *directory.glob("snapshots/.*.tmp")]:
                 stale.unlink(missing_ok=True)
             (directory / "snapshots").mkdir(exist_ok=True)  # a user may have deleted the snapshots to save space
-            # the solver takes the thread settings asked (the same bits on any thread count)
-            threads = {k: asked[k] for k in ("numerics.threads", "numerics.adaptive_threads")}
-            sim = cls(stored.with_overrides(threads), out=directory, _resume=True, _lock=lock)
+            # built for the case asked: it differs from the stored one only in what a resume may
+            # change, and the checkpoint restores the state and the output schedule
+            sim = cls(asked, out=directory, _resume=True, _lock=lock)
             _, sim.resume_warnings = read_latest(sim, directory / "checkpoint")
             if asked != stored:
-                sim.case = asked
                 write_atomic(directory / "case.toml", asked.to_toml())
         except BaseException:
             lock.release()

@@ -147,8 +147,8 @@ def _readable(directory: Path, names, name: str, damaged: dict[str, str]):
     return found
 
 
-def _profiles(directory: Path, names, plt, path, measured=None, damaged=None):
-    found = _readable(directory, names, "profiles.csv", damaged if damaged is not None else {})
+def _profiles(directory: Path, names, plt, path, measured, damaged: dict[str, str]):
+    found = _readable(directory, names, "profiles.csv", damaged)
     if not found:
         return None
     fig, axes = plt.subplots(1, 2, figsize=(9, 4.5), sharey=True)
@@ -170,8 +170,8 @@ def _profiles(directory: Path, names, plt, path, measured=None, damaged=None):
     return _save(fig, path)
 
 
-def _velocity_history(directory: Path, names, plt, path, damaged=None):
-    found = _readable(directory, names, "timeseries.csv", damaged if damaged is not None else {})
+def _velocity_history(directory: Path, names, plt, path, damaged: dict[str, str]):
+    found = _readable(directory, names, "timeseries.csv", damaged)
     if not found:
         return None
     fig, ax = plt.subplots(figsize=(7, 4))

@@ -180,14 +180,15 @@ def test_api_checkpoint_round_trip(tmp_path):
         assert np.array_equal(pa[k], pb[k]), k
 
 
-def test_a_resumed_run_takes_the_thread_count_asked_and_keeps_its_bits(tmp_path):
+def test_a_resumed_run_takes_the_thread_count_and_pair_loop_asked_and_keeps_its_bits(tmp_path):
     case = Case.preset("incline").with_overrides({"time.t_end": 0.004, "numerics.threads": 1, "output.timeseries_interval": 0.0005})
     a = Simulation(case, out=tmp_path / "a")
     a.advance_to(0.002)
     a.checkpoint()
     a._lock.release()
-    b = Simulation.load(tmp_path / "a", overrides={"numerics.threads": 2})
+    b = Simulation.load(tmp_path / "a", overrides={"numerics.threads": 2, "numerics.pair_loop": "portable"})
     assert (b._solver.threads, b.case["numerics.threads"]) == (2, 2)
+    assert b.summary["pair_loop"] == "f64, blocks of 4 neighbours (portable)"
     ref = Simulation(case)
     ref.advance_to(0.004)
     b.advance_to(0.004)
