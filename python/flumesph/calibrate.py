@@ -27,7 +27,10 @@ from typing import Any
 
 import numpy as np
 
+from .case import Case
+from .column import ColumnParameters, solve_many
 from .errors import CaseError
+from .output import read_user_csv
 
 PARAMETERS = {"unit_width": ("bed.unit_width", "m"), "drag_coefficient": ("bed.drag_coefficient", "-")}
 COLUMNS = ("water_depth_m", "bed_slope", "mean_velocity_ms", "sphere_diameter_m", "roughness_height_m")
@@ -44,8 +47,6 @@ class Reference:
     datum_below_top_m: float = 0.004
 
     def case(self):
-        from .case import Case
-
         depth = self.water_depth_m + self.roughness_height_m - self.datum_below_top_m
         return Case.preset("condition-1").with_overrides({
             "name": self.name, "domain.depth": round(depth, 12), "domain.slope": self.bed_slope,
@@ -56,8 +57,6 @@ class Reference:
 
 def table1() -> list[Reference]:
     """The paper's 8 conditions, as the condition presets lay them out."""
-    from .case import Case
-
     out = []
     for n in range(1, 9):
         c = Case.preset(f"condition-{n}")
@@ -69,8 +68,6 @@ def table1() -> list[Reference]:
 def read_reference(path: str | Path) -> list[Reference]:
     """The rows of a reference CSV (see the module docs); CaseError naming the line, the
     column and the value otherwise."""
-    from .output import read_user_csv
-
     path = Path(path)
     rows = read_user_csv(path, COLUMNS, ("name", "datum_below_top_m"), "reference file", CaseError)
     out = []
@@ -114,8 +111,6 @@ def calibrate(refs: list[Reference], parameter: str = "unit_width") -> dict[str,
     """The value of `parameter` (a key of PARAMETERS) that makes the worst column-model error
     in U over `refs` least, as a dict (see `flumesph calibrate --json`)."""
     from scipy.optimize import brentq
-
-    from .column import ColumnParameters, solve_many
 
     if parameter not in PARAMETERS:
         raise CaseError(f'--parameter "{parameter}" must be one of {", ".join(PARAMETERS)}')

@@ -16,10 +16,11 @@ from typing import Any, Mapping
 
 import tomli_w
 
+from . import _core
 from .column import end_time, solve_case
 from .errors import CaseError
 from .presets import PRESETS
-from .schema import BY_KEY, FIELDS, LOW_DISSIPATION, RESOLVED_BED, ROUGH_BED, ROUGH_BED_MIN_SOUND_SPEED, SECTIONS, VALIDATED, Field
+from .schema import BY_KEY, Field, FIELDS, LOW_DISSIPATION, RESOLVED_BED, ROUGH_BED, ROUGH_BED_MIN_SOUND_SPEED, SECTIONS, VALIDATED
 
 
 # A case file is a few kB; a larger one is refused before it is parsed.
@@ -362,8 +363,6 @@ class Case:
         """The core's solver configuration of this case (crates/flumesph-core/src/case.rs
         derives it; computed once per case): h, gravity, sps_delta, …."""
         if self._solver_config is None:
-            from . import _core
-
             self._solver_config = _core.solver_config(self.to_dict())
         return self._solver_config
 

@@ -21,20 +21,34 @@ import io
 import json
 import zipfile
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
 import numpy as np
 
 from .errors import CheckpointError
 from .output import write_atomic
 
-if TYPE_CHECKING:
-    from .simulation import Simulation
+
+
+class Checkpointable(Protocol):
+    """What a checkpoint reads and restores (`simulation.Simulation` is one): the steps
+    taken, the case's name, and the whole state as a dict. A protocol, so that the
+    checkpoint format sits below the run loop that uses it."""
+
+    @property
+    def steps(self) -> int: ...
+
+    @property
+    def case(self) -> Any: ...
+
+    def state_dict(self) -> dict[str, Any]: ...
+
+    def load_state_dict(self, state: dict[str, Any]) -> None: ...
 
 FORMAT = 1
 
 
-def write_checkpoint(sim: "Simulation", directory: Path, keep: int = 2) -> Path:
+def write_checkpoint(sim: Checkpointable, directory: Path, keep: int = 2) -> Path:
     state = sim.state_dict()
     stats, gauges = state["statistics"], state["gauges"]
     meta = {
@@ -114,11 +128,11 @@ def _read(path: Path) -> dict:
     }
 
 
-def _restore(sim: "Simulation", path: Path) -> None:
+def _restore(sim: Checkpointable, path: Path) -> None:
     sim.load_state_dict(_read(path))
 
 
-def read_latest(sim: "Simulation", directory: Path) -> tuple[Path, list[str]]:
+def read_latest(sim: Checkpointable, directory: Path) -> tuple[Path, list[str]]:
     """Restores `sim` from the newest readable checkpoint in `directory`; returns its path
     and one warning for each newer checkpoint it skipped (kept as `<name>.damaged`). A
     CheckpointError if none reads; then no file is moved."""

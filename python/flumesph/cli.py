@@ -17,13 +17,27 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import tomllib
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
+
+from .analysis import stress_at_level
+from .bench import bench
+from .calibrate import calibrate, read_reference, table1, text
+from .case import Case
 from .column import end_time, solve_case
 from .errors import CaseError, CheckpointError, FlumesphError, InstabilityError, OutputError
+from .presets import PRESETS
+from .report import write_report
+from .resources import estimate, long_run_warning
+from .simulation import Simulation
+from .sweep import is_sweep_directory, load_sweep, run_sweep
+from .sweep_report import write_sweep_report
+from .validation import run_validation, table_markdown
 
 EXIT_BAD_INPUT = 2
 EXIT_UNSTABLE = 3
@@ -93,8 +107,6 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _cmd_presets(_: argparse.Namespace) -> int:
-    from .presets import PRESETS
-
     width = max(len(n) for n in PRESETS)
     for name, preset in PRESETS.items():
         print(f"{name:<{width}}  {preset.description}")
@@ -102,9 +114,6 @@ def _cmd_presets(_: argparse.Namespace) -> int:
 
 
 def _resume(args: argparse.Namespace):
-    from .case import Case
-    from .simulation import Simulation
-
     spec = Path(args.case)
     if args.out:
         out = Path(args.out)
@@ -127,9 +136,6 @@ def _duration(seconds: float) -> str:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .case import Case
-    from .simulation import Simulation
-
     if args.resume:
         if args.force:
             raise CaseError("--resume and --force do not go together: --force starts the run directory afresh")
@@ -149,8 +155,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
         out = Path(args.out) if args.out else Path("runs") / case.name
         sim = Simulation(case, out=out, force=args.force)
         print(f"{case.name}: {sim.n_fluid} fluid + {sim.n_wall} wall particles, to t = {end_time(case):g} s -> {out}", file=sys.stderr)
-    from .resources import estimate, long_run_warning
-
     long_run = long_run_warning(case, estimate(case), from_time=sim.time)
     if long_run:
         print(f"warning: {long_run}", file=sys.stderr)
@@ -179,9 +183,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from .bench import bench
-    from .case import Case
-
     case = Case.load(args.case)
     if args.sets:
         case = case.with_overrides(parse_sets(args.sets))
@@ -194,11 +195,6 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _cmd_column(args: argparse.Namespace) -> int:
-    import numpy as np
-
-    from .analysis import stress_at_level
-    from .case import Case
-
     case = Case.load(args.case)
     if args.sets:
         case = case.with_overrides(parse_sets(args.sets))
@@ -233,8 +229,6 @@ def _cmd_column(args: argparse.Namespace) -> int:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from .validation import run_validation, table_markdown
-
     rows = run_validation(Path(args.out), quick=args.quick, progress=not args.no_progress)
     print(table_markdown(rows))
     print(f"tables: {Path(args.out) / 'validation.csv'}, {Path(args.out) / 'validation.md'}")
@@ -242,8 +236,6 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
-    from .calibrate import calibrate, read_reference, table1, text
-
     refs = read_reference(args.reference) if args.reference else table1()
     result = calibrate(refs, args.parameter)
     print(json.dumps(result, indent=1) if args.json else text(result, refs))
@@ -251,8 +243,6 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from .sweep import load_sweep, run_sweep
-
     sweep = load_sweep(args.sweep)
     out = Path(args.out) if args.out else Path("runs") / sweep.name
     try:
@@ -261,8 +251,6 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         print(f"\ninterrupted; the finished runs and the others' checkpoints are in {out}\ncontinue with the same command: the finished runs are skipped, the others resume", file=sys.stderr)
         return EXIT_INTERRUPTED
     if not args.no_report:
-        from .sweep_report import write_sweep_report
-
         print(write_sweep_report(out), file=sys.stderr)
     bad = df[~df["status"].isin(["completed"])]
     print(f"{out / 'sweep.csv'}: {len(df) - len(bad)} of {len(df)} runs completed")
@@ -273,12 +261,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from .report import write_report
-    from .sweep import is_sweep_directory
-
     if is_sweep_directory(args.dir):
-        from .sweep_report import write_sweep_report
-
         if args.compare:
             raise CaseError(f"--compare is for a run directory; {args.dir} is a sweep (its report overlays its own runs)")
         print(write_sweep_report(args.dir, measured=args.measured))
@@ -317,6 +300,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except FlumesphError as e:
         print(f"error: {e}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:  # the reader left early (`flumesph column CASE | head`): no traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
 
 

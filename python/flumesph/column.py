@@ -20,15 +20,26 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Sequence
+from typing import Any, Protocol, Sequence
 
 import numpy as np
 
 from . import _core
 from .errors import CaseError
 
-if TYPE_CHECKING:
-    from .case import Case
+
+
+class CaseFields(Protocol):
+    """What the column model reads of a case (`case.Case` is one): a resolved field by its
+    dotted key, the datum y₀ in m and the tilted gravity in m/s². A protocol, so that the
+    column sits below the case it serves."""
+
+    @property
+    def datum(self) -> float: ...
+
+    def __getitem__(self, key: str) -> Any: ...
+
+    def gravity_vector(self) -> tuple[float, float]: ...
 
 REFERENCE_DX = 0.0015  # m, where the two drag forms coincide (crates/flumesph-core/src/bed/drag.rs)
 
@@ -53,7 +64,7 @@ class ColumnParameters:
     smagorinsky_length: float = 0.0
 
     @classmethod
-    def from_case(cls, case: Case) -> "ColumnParameters":
+    def from_case(cls, case: CaseFields) -> "ColumnParameters":
         if case["domain.kind"] != "flume":
             raise ValueError(f"the column model needs domain.kind = \"flume\", not \"{case['domain.kind']}\"")
         gx = case.gravity_vector()[0] + case["body_force.x"]
@@ -240,7 +251,7 @@ def _solve_many(params: Sequence[ColumnParameters], n: int, rho: float) -> list[
     return out
 
 
-def solve_case(case: Case, n: int = 2000) -> ColumnSolution:
+def solve_case(case: CaseFields, n: int = 2000) -> ColumnSolution:
     """The steady column-model solution of a case. Raises ValueError where the model does
     not apply (not a flume, no forcing, neither viscosity nor closure), CaseError where it
     finds no steady flow."""
@@ -261,7 +272,7 @@ def _no_steady_flow(p: ColumnParameters, fastest: float) -> CaseError:
 
 
 # the run protocol that follows from the column model ------------------------------------
-def relaxation_time(case: Case) -> float | None:
+def relaxation_time(case: CaseFields) -> float | None:
     """T = U/(2 g S₀), s: e-folding time of the depth-averaged velocity in the bulk
     momentum balance dU/dt = g S₀ − τ_b/(ρH) with τ_b ∝ U² (None without a slope).
     U is the initial uniform velocity, or the column model's U."""
@@ -279,7 +290,7 @@ def relaxation_time(case: Case) -> float | None:
     return u / (2 * g * slope)
 
 
-def end_time(case: Case) -> float:
+def end_time(case: CaseFields) -> float:
     """time.t_end resolved, s: "auto" is 2.5 T after a start from the column profile (10 T,
     a cap, with time.stop = "converged"), otherwise the paper's 120 s."""
     v = case["time.t_end"]
@@ -291,7 +302,7 @@ def end_time(case: Case) -> float:
     return (10.0 if case["time.stop"] == "converged" else 2.5) * T
 
 
-def min_window(case: Case) -> float:
+def min_window(case: CaseFields) -> float:
     """statistics.min_window resolved, s: "auto" is T after a start from the column profile,
     else 10 s."""
     v = case["statistics.min_window"]
@@ -301,7 +312,7 @@ def min_window(case: Case) -> float:
     return T if T is not None else 10.0
 
 
-def statistics_start(case: Case) -> float:
+def statistics_start(case: CaseFields) -> float:
     """statistics.start resolved, s: "auto" is T after a start from the column profile
     (never past half the run), otherwise the paper's t_end − 20 s when t_end ≥ 40 s, else
     the second half of the run."""

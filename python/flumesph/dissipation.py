@@ -1,6 +1,6 @@
 """Numerical dissipation measured against exact solutions: the decay of the Taylor-Green
 vortex and of a standing gravity wave, from a run's kinetic energy (timeseries.csv's
-`kinetic_energy_j_per_m`). docs/validation.md, "Numerical dissipation", holds the numbers.
+`kinetic_energy_j_per_m`). docs/research.md, "Numerical dissipation", holds the numbers.
 
 Taylor-Green (Taylor & Green 1937): in a box of side L the vortex's kinetic energy decays as
 exp(−16π²νt/L²) exactly (the Navier-Stokes solution; the nonlinear term is a pressure

@@ -23,6 +23,8 @@ import numpy as np
 
 from .analysis import msep
 from .errors import OutputError
+from .figures import save_figure
+from .output import read_user_csv
 
 REQUIRED = ("y_m", "u_ms")
 OPTIONAL = ("tau_pa", "u_rms_ms", "v_rms_ms")
@@ -31,8 +33,6 @@ OPTIONAL = ("tau_pa", "u_rms_ms", "v_rms_ms")
 def read_measured(path: str | Path) -> dict[str, np.ndarray]:
     """The columns of a measured-profile CSV as arrays sorted by height (see the module
     docs); OutputError naming the line, the column and the value otherwise."""
-    from .output import read_user_csv
-
     path = Path(path)
     rows = read_user_csv(path, REQUIRED, OPTIONAL, "measured profile", OutputError)
     header = list(rows[0][1]) if rows else list(REQUIRED)
@@ -90,6 +90,4 @@ def figure(profiles, datum: float, measured: dict[str, np.ndarray], plt, path, l
     axes[0][0].set_ylabel("height above the datum y₀, mm")
     axes[0][0].legend(fontsize=7)
     fig.suptitle("against the measured profile")
-    from .report import _save
-
-    return _save(fig, path)
+    return save_figure(fig, path)

@@ -3,9 +3,16 @@ ParaView-readable particle snapshots (VTK XML PolyData, .vtp, with a .pvd time i
 from __future__ import annotations
 
 import base64
+import csv
+import fcntl
+import io
 import json
 import os
+import re
+import socket
+import sys
 import tempfile
+import time
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -166,8 +173,6 @@ def profiles_csv(prof: Mapping[str, Any]) -> str:
 def read_vtp(path: Path) -> dict[str, Any]:
     """Reads a snapshot written by `vtp_bytes`: {"points": (n, 3), "time": float, and each
     point-data array by name}."""
-    import re
-
     text = Path(path).read_text()
     types = {"Float64": np.float64, "Float32": np.float32, "Int32": np.int32, "Int64": np.int64, "UInt8": np.uint8, "UInt32": np.uint32}
     out: dict[str, Any] = {}
@@ -200,11 +205,6 @@ class RunLock:
         return self._key is not None
 
     def acquire(self) -> "RunLock":
-        import fcntl
-        import socket
-        import sys
-        import time
-
         if self._key is not None:
             return self
         key = str(self.directory.resolve())
@@ -268,9 +268,6 @@ def read_user_csv(path: str | Path, required: tuple[str, ...], optional: tuple[s
     starting with # are comments, the header must hold `required` and may hold `optional`.
     Returns (data line number, {column: stripped text}); `error` (naming the file, the
     columns it lacks or does not know) otherwise."""
-    import csv
-    import io
-
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")

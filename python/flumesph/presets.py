@@ -86,7 +86,7 @@ PRESETS: dict[str, Preset] = {
         },
     ),
     "taylor-green": Preset(
-        "The 2D Taylor-Green vortex (Taylor & Green 1937) in a 1 m doubly periodic box, 100² particles, U = 1 m/s, Re = UL/ν = 100: its kinetic energy decays as exp(−16π²νt/L²), so the measured decay against that rate is the scheme's numerical dissipation (docs/validation.md). c₀ = 10 U. Validated numerics (SPHysics' in a box: cubic spline, MLS/30, background pressure ρ₀U²); numerics.scheme = \"low-dissipation\": the transport-velocity shift, no background pressure.",
+        "The 2D Taylor-Green vortex (Taylor & Green 1937) in a 1 m doubly periodic box, 100² particles, U = 1 m/s, Re = UL/ν = 100: its kinetic energy decays as exp(−16π²νt/L²), so the measured decay against that rate is the scheme's numerical dissipation (docs/research.md). c₀ = 10 U. Validated numerics (SPHysics' in a box: cubic spline, MLS/30, background pressure ρ₀U²); numerics.scheme = \"low-dissipation\": the transport-velocity shift, no background pressure.",
         {
             "name": "taylor-green",
             "domain": {"kind": "box", "length": 1.0, "height": 1.0, "gravity": 0.0},
@@ -98,7 +98,7 @@ PRESETS: dict[str, Preset] = {
         },
     ),
     "standing-wave": Preset(
-        "A linear standing gravity wave in a 0.2 m periodic flume, 0.1 m of still water (kd = π), amplitude 4 mm (ka = 0.13), ν = 1e-6 m²/s, Δx 2.5 mm (80 particles per wavelength, 1.6 per amplitude): its period against Airy's ω² = gk tanh kd and its loss of amplitude per period against the viscous decay exp(−2νk²t) measure the scheme's numerical dissipation at a free surface (docs/validation.md). Validated flume numerics (they lose the wave after 3 s); numerics.scheme = \"low-dissipation\" adds Fourtakas density diffusion.",
+        "A linear standing gravity wave in a 0.2 m periodic flume, 0.1 m of still water (kd = π), amplitude 4 mm (ka = 0.13), ν = 1e-6 m²/s, Δx 2.5 mm (80 particles per wavelength, 1.6 per amplitude): its period against Airy's ω² = gk tanh kd and its loss of amplitude per period against the viscous decay exp(−2νk²t) measure the scheme's numerical dissipation at a free surface (docs/research.md). Validated flume numerics (they lose the wave after 3 s); numerics.scheme = \"low-dissipation\" adds Fourtakas density diffusion.",
         {
             "name": "standing-wave",
             "domain": {"kind": "flume", "length": 0.2, "depth": 0.1, "slope": 0.0},

@@ -10,22 +10,16 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analysis as an
+from . import analysis as an, measured as ms
 from .column import solve_case
 from .errors import OutputError
+from .figures import html_page, matplotlib_pyplot, save_figure
 from .output import write_atomic
 from .rundir import read_case, read_csv, read_netcdf, read_snapshot, read_summary
-from .validation import bed_stress, flow_scales, stress_budget, stress_shares
+from .simulation import still_tank_sigma
+from .surface import LATTICE_NOISE_FACTOR
+from .validation import bed_stress, flow_scales, run_agreement, stress_budget, stress_shares
 
-
-def matplotlib_pyplot():
-    """matplotlib.pyplot on the Agg backend (files only, no display needed)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 class Run:
@@ -87,7 +81,7 @@ def fig07(run, plt, path):
         ax.fill_between([s["statistics_start_s"], s["t_end_s"]], U - ci, U + ci, color="C0", alpha=0.3, label=f"window mean ± 95 % ({U:.4f} ± {ci:.4f} m/s)")
     ax.set(xlabel="t (s)", ylabel="U (m/s)", title="Fig. 7: depth-averaged velocity")
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig08(run, plt, path):
@@ -113,7 +107,7 @@ def fig08(run, plt, path):
         ax.axhline((c["bed.roughness_height"] - y0) * 1e3, color="0.6", lw=0.8, label="sphere tops")
     ax.set(xlabel="u (m/s)", ylabel="y above the datum (mm)", title="Fig. 8: velocity profile")
     ax.legend(fontsize=7)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _draw_bed(ax, case) -> None:
@@ -146,7 +140,7 @@ def fig09(run, plt, path):
         fig.colorbar(sc, ax=axes[1], label="p (Pa)")
         axes[1].set(xlabel="x (mm)", ylabel="y (mm)", title=f"instantaneous pressure, t = {snap['time']:.2f} s")
         _draw_bed(axes[1], run.case)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig10(run, plt, path):
@@ -175,7 +169,7 @@ def fig10(run, plt, path):
     ax.plot(an.linear_shear_stress(y, tau_b, H, hd) / tau_b, y / H, "-", label="τ_b (H − y)/(H − h_d)")
     ax.set(xlabel="τ / τ_b", ylabel="y / H", title=f"Fig. 10: shear stress (τ_b = {tau_b:.2f} Pa)")
     ax.legend(fontsize=7)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig11(run, plt, path):
@@ -187,7 +181,7 @@ def fig11(run, plt, path):
     fig.colorbar(cs, ax=ax, label="mean τ (Pa)")
     ax.set(xlabel="x (mm)", ylabel="y (mm)", title="Fig. 11: time-mean shear stress")
     _draw_bed(ax, run.case)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig14(run, plt, path):
@@ -209,7 +203,7 @@ def fig14(run, plt, path):
     ax.plot(nv, y / H, "--", label="1.27 exp(−y/H)")
     ax.set(xlabel="turbulence intensity / u*", ylabel="y / H", title="Fig. 14: turbulence intensities")
     ax.legend(fontsize=7)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig15(run, plt, path):
@@ -222,7 +216,7 @@ def fig15(run, plt, path):
     ax.plot(s["pdf_x_m"] * 1e3, s["gauss_pdf"] * 1e-3, "k-", label=f"Gaussian, σ = {s['gauss_sigma_m'] * 1e3:.3f} mm")
     ax.set(xlabel="h' (mm)", ylabel="PDF (1/mm)", title="Fig. 15: water-surface fluctuation")
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig16(run, plt, path):
@@ -246,7 +240,7 @@ def fig16(run, plt, path):
         label = "no travelling pattern"
     ax.set(xlabel="x (mm)", ylabel="t (s)", title=f"Fig. 16: space-time h' ({label})")
     ax.title.set_fontsize(9)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def celerity_of(run) -> dict:
@@ -274,18 +268,8 @@ def fig17(run, plt, path):
         ax.plot(U * tau * 1e3, r, label=f"Δx = {sep * 1e3:g} mm")
     ax.set(xlabel="spatial lag x_l = U τ (mm)", ylabel="R(τ)", title="Fig. 17: cross-correlation of surface gauges (detrended)")
     ax.legend(fontsize=7)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
-
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
-    tmp = path.parent / f".{path.name}.tmp.png"
-    fig.savefig(tmp, dpi=110)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    tmp.replace(path)
-    return path
 
 
 FIGURES = [
@@ -377,25 +361,11 @@ def with_still_sigma(run: Run) -> None:
     """A summary that has the gauges' σ but not its still-tank floor gets the floor here."""
     s = run.summary
     if s.get("surface_sigma_mm") is not None and s.get("surface_sigma_still_tank_mm") is None and run.gauges() is not None:
-        from .simulation import still_tank_sigma
-        from .surface import LATTICE_NOISE_FACTOR
-
         still = still_tank_sigma(run.case)
         if still is not None:
             s["surface_sigma_still_tank_mm"] = 1e3 * still
             s["surface_sigma_above_lattice_noise"] = bool(s["surface_sigma_mm"] > LATTICE_NOISE_FACTOR * 1e3 * still)
 
-
-def html_page(title: str, body: str, width: int = 1100, image_width: int = 520) -> str:
-    """A self-contained report page (no network): the title as heading, then `body`."""
-    return f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>{html.escape(title)}</title>
-<style>body{{font-family:sans-serif;max-width:{width}px;margin:2em auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px}}figure{{display:inline-block;margin:8px}}img{{max-width:{image_width}px}}</style>
-</head><body>
-<h1>{html.escape(title)}</h1>
-{body}
-</body></html>
-"""
 
 
 def write_report(directory: str | Path, measured: str | Path | None = None, compare: str | Path | None = None) -> Path:
@@ -407,8 +377,6 @@ def write_report(directory: str | Path, measured: str | Path | None = None, comp
     run = Run(Path(directory))
     agreement = None
     if compare is not None:
-        from .validation import run_agreement
-
         run.other = Run(Path(compare))
         try:
             agreement = run_agreement(run.other.dir, run.dir)
@@ -416,20 +384,18 @@ def write_report(directory: str | Path, measured: str | Path | None = None, comp
             agreement = None
     against = None
     if measured is not None:
-        from . import measured as ms
-
         data = ms.read_measured(measured)
         profiles = run.csv("profiles.csv")
         if profiles is None:
             raise OutputError(f"{run.dir} has no profiles.csv to set against {measured}: the run ended before its statistics window (statistics.start)")
-        against = (ms, data, profiles, ms.compare(profiles, run.case.datum, data))
+        against = (data, profiles, ms.compare(profiles, run.case.datum, data))
     with_still_sigma(run)
     out = run.dir / "report"
     out.mkdir(exist_ok=True)
     plt = matplotlib_pyplot()
     made = []
     if against is not None:
-        ms, data, profiles, numbers = against
+        data, profiles, numbers = against
         made.append(ms.figure(profiles, run.case.datum, data, plt, out / "measured_profile.png", label=run.case.name).name)
         write_atomic(out / "measured.json", json.dumps({"measured": str(measured), "velocity_msep_pct": numbers["msep_pct"], "points": numbers["points"], "points_outside": numbers["outside"]}, indent=1))
     for name, fn in FIGURES:
@@ -453,7 +419,7 @@ def write_report(directory: str | Path, measured: str | Path | None = None, comp
         rows.append(f"<tr><td>u profile against {name}, RMS of U</td><td>%</td><td>{agreement['u_profile_rms_pct']:.3g}</td><td></td><td></td></tr>")
         rows.append(f"<tr><td>τ profile against {name}, RMS of τ_b</td><td>%</td><td>{agreement['tau_profile_rms_pct']:.3g}</td><td></td><td></td></tr>")
     if against is not None:
-        n = against[3]
+        n = against[2]
         rows.append(f"<tr><td>MSEP against the measured profile {html.escape(Path(measured).name)} ({n['points']} heights; {n['outside']} outside the run's profile)</td><td>%</td><td>{n['msep_pct']:.4g}</td><td></td><td></td></tr>")
     s = run.summary
     info = f"{html.escape(run.case.name)}: {s['n_fluid']} fluid + {s['n_wall']} wall particles, Δx = {run.case['numerics.dx'] * 1e3:g} mm, numerics.scheme = {run.case['numerics.scheme']}, t = 0-{s['t_end_s']:.3g} s, {s['steps']} steps, {s['wall_time_s']:.0f} s wall, status {s['status']}"

@@ -74,7 +74,7 @@ FIELDS: tuple[Field, ...] = (
     F("fluid.gamma", "float", 7.0, "-", "Tait exponent γ.", low=1.0, high=10.0),
     F("fluid.background_pressure", "float-or-choice", "auto", "Pa", "Background pressure p_b added to the equation of state (P = P_eos(ρ) + p_b, so ρ = ρ₀ where P = p_b): keeps the pressure positive in a flow without a free surface whose own pressure goes negative (the Taylor-Green vortex needs p_b ≥ ρ₀U²/2). \"auto\": ρ₀U² in a box (U = initial.speed or the uniform initial.velocity) under the validated and sphysics schemes, 0 under low-dissipation (its transport-velocity shift keeps the particles ordered instead) and everywhere else. Box and channel only: a free surface holds no background pressure.", low=0.0, high=1e9, choices=("auto",)),
     # numerics
-    F("numerics.scheme", "choice", "validated", "", "Which numerics the unset fields default to. validated: the numerics that reproduce the 1D column model on the rough-bed conditions (flume: Wendland C2 kernel with particle shifting, modified DBC bed of 6 layers a quarter Δx below the bed line, no density filter, Verlet; tank: Fourtakas density diffusion in place of the MLS filter; the condition presets add their protocol: column-profile start, c₀ 15 m/s, window from the relaxation time) (docs/validation.md). sphysics: the paper's SPHysics 2D numerics and protocol (cubic spline with the tensile correction, MLS filter every 30 steps, predictor-corrector; conditions: uniform start at Table 1's U, c₀ 60 m/s, 120 s, statistics after 100 s; the bed stays mdbc, the paper's DBC is numerics.boundary = \"dbc\" with numerics.wall_layers = 2). low-dissipation: the numerics that dissipate least on the exact references (docs/validation.md, \"Numerical dissipation\"): in a box the transport-velocity shift in place of the background pressure (Wendland C2, no density filter, numerics.shifting = 3 with numerics.shifting_speed = \"sound\"); in a flume the validated numerics with Fourtakas density diffusion, which keeps a standing wave that the validated numerics lose; in a tank or channel the validated numerics. Fields you set yourself win over any of them.", choices=("validated", "sphysics", "low-dissipation")),
+    F("numerics.scheme", "choice", "validated", "", "Which numerics the unset fields default to. validated: the numerics that reproduce the 1D column model on the rough-bed conditions (flume: Wendland C2 kernel with particle shifting, modified DBC bed of 6 layers a quarter Δx below the bed line, no density filter, Verlet; tank: Fourtakas density diffusion in place of the MLS filter; the condition presets add their protocol: column-profile start, c₀ 15 m/s, window from the relaxation time) (docs/validation.md). sphysics: the paper's SPHysics 2D numerics and protocol (cubic spline with the tensile correction, MLS filter every 30 steps, predictor-corrector; conditions: uniform start at Table 1's U, c₀ 60 m/s, 120 s, statistics after 100 s; the bed stays mdbc, the paper's DBC is numerics.boundary = \"dbc\" with numerics.wall_layers = 2). low-dissipation: the numerics that dissipate least on the exact references (docs/research.md, \"Numerical dissipation\"): in a box the transport-velocity shift in place of the background pressure (Wendland C2, no density filter, numerics.shifting = 3 with numerics.shifting_speed = \"sound\"); in a flume the validated numerics with Fourtakas density diffusion, which keeps a standing wave that the validated numerics lose; in a tank or channel the validated numerics. Fields you set yourself win over any of them.", choices=("validated", "sphysics", "low-dissipation")),
     F("numerics.dx", "float", 0.0015, "m", "Initial particle spacing Δx.", low=0.0, low_open=True, high=1.0),
     F("numerics.h_over_dx", "float", 1.5, "-", "Smoothing length h as a multiple of Δx.", low=1.0, high=3.0),
     F("numerics.kernel", "choice", "cubic-spline", "", "Smoothing kernel.", choices=("cubic-spline", "wendland-c2")),
@@ -167,7 +167,7 @@ BY_KEY: dict[str, Field] = {f.key: f for f in FIELDS}
 # What numerics.scheme = "validated" changes against the defaults above (which are SPHysics
 # 2D's), by domain kind; the presets add their own protocol on top (presets.py). The flume
 # values are the numerics that land on the column model in all 8 conditions
-# (docs/validation.md, "Particle order"); the tank's the density diffusion that holds the
+# (docs/research.md, "Particle order"); the tank's the density diffusion that holds the
 # still-water particles' pressures to 1.4 % of ρ₀gH around hydrostatic, where they scatter by
 # 11.8 % without it (docs/validation.md, "Still water in a tank"). The channel has no
 # validated alternative yet.
@@ -183,7 +183,7 @@ VALIDATED: dict[str, dict[str, Any]] = {
     },
     "channel": {},
     # SPHysics' numerics otherwise: the box has no validated alternative, and the
-    # Taylor-Green vortex measures these (docs/validation.md, "Numerical dissipation")
+    # Taylor-Green vortex measures these (docs/research.md, "Numerical dissipation")
     "box": {},
     "tank": {
         "numerics.density_filter": "none",
@@ -226,8 +226,8 @@ ROUGH_BED: dict[str, dict[str, Any]] = {
         "bed.drag_form": "paper",
         # the modified DBC bed in both schemes, not the paper's DBC: DBC's wall-density
         # ratchet takes ~1.8 Pa of a 1.8 Pa weight per bed area at the start and lifts the
-        # flow off the bed (docs/validation.md). The paper's wall: numerics.boundary = "dbc"
-        # with numerics.wall_layers = 2.
+        # flow off the bed (docs/research.md, "The modified DBC over the flume bed"). The
+        # paper's wall: numerics.boundary = "dbc" with numerics.wall_layers = 2.
         "numerics.boundary": "mdbc",
         "numerics.wall_layers": 6,
         # the paper's protocol: 120 s, statistics over the last 20 s
@@ -240,7 +240,7 @@ ROUGH_BED["low-dissipation"] = dict(ROUGH_BED["validated"])
 ROUGH_BED_MIN_SOUND_SPEED = {"validated": 15.0, "sphysics": 60.0, "low-dissipation": 15.0}
 
 # What numerics.scheme = "low-dissipation" changes against the validated numerics, by domain
-# kind, from what the exact references measure (docs/validation.md, "Numerical dissipation"):
+# kind, from what the exact references measure (docs/research.md, "Numerical dissipation"):
 # - box (no free surface): the transport-velocity shift (shifting.rs: u_s = −A h c₀ ∇C, Adami,
 #   Hu & Adams 2013) at A = 3 in place of the background pressure, with the Wendland kernel and
 #   no density filter (the MLS re-initialisation every 30 steps is a dissipation of its own).
@@ -267,7 +267,7 @@ LOW_DISSIPATION: dict[str, dict[str, Any]] = {
 # What bed.model = "resolved" changes in the fields not given, in either scheme: the modified
 # DBC mirrors across flat wall lines only; over the curved walls the particle pressures
 # scatter 48 % of ρ₀gH around hydrostatic at 0.5 s without density diffusion and 0.6 % with
-# Fourtakas' (still water over condition 1's bed at 3 mm, docs/validation.md).
+# Fourtakas' (still water over condition 1's bed at 3 mm, docs/research.md, "The resolved bed").
 RESOLVED_BED: dict[str, Any] = {
     "numerics.boundary": "dbc",
     "numerics.density_diffusion": "fourtakas",

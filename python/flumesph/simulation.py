@@ -2,8 +2,8 @@
 their schedules. The Python layer never loops over particles; the core does."""
 from __future__ import annotations
 
-import math
 import contextlib
+import math
 import shutil
 import signal
 import threading
@@ -14,13 +14,15 @@ from typing import Any, Mapping
 import numpy as np
 
 from . import _core
+from .analysis import fluctuations
 from .case import Case
+from .checkpoint import read_latest, write_checkpoint
 from .column import end_time, solve_case, statistics_start
 from .errors import CaseError, CheckpointError, InstabilityError, OutputError
+from .output import prepare_run_directory, profiles_csv, pvd_text, RunLock, TimeSeries, vtp_bytes, write_atomic, write_json, write_netcdf_atomic
+from .resources import check_fits
 from .statistics import FlumeStatistics
-from .analysis import fluctuations
 from .surface import SurfaceGauges
-from .output import RunLock, TimeSeries, prepare_run_directory, profiles_csv, write_netcdf_atomic, pvd_text, vtp_bytes, write_atomic, write_json
 
 
 
@@ -48,8 +50,6 @@ class Simulation:
     directory is refused unless `force=True`."""
 
     def __init__(self, case: Case, out: str | Path | None = None, *, force: bool = False, _resume: bool = False, _lock: RunLock | None = None):
-        from .resources import check_fits
-
         self.case = case
         self.resume_warnings: list[str] = []  # checkpoints skipped by `load`, as one line each
         self.estimate = check_fits(case)
@@ -130,8 +130,6 @@ class Simulation:
         its path (None without a run directory)."""
         if self.out is None:
             return None
-        from .checkpoint import write_checkpoint
-
         path = write_checkpoint(self, self.out / "checkpoint", keep=self.CHECKPOINT_KEEP)
         self._last_checkpoint = _time.perf_counter()
         return path
@@ -149,8 +147,6 @@ class Simulation:
         only RESUMABLE_CHANGES may differ from the stored case (CaseError otherwise), and a
         changed case is written to case.toml. A newer checkpoint that cannot be read is
         skipped for the older one and named in `resume_warnings`."""
-        from .checkpoint import read_latest
-
         directory = Path(directory)
         if not (directory / "case.toml").exists():
             raise CheckpointError(f"{directory} is not a run directory (no case.toml)")

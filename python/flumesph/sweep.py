@@ -33,10 +33,17 @@ import time
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping
 
-from .case import Case, _flatten, decode_case_bytes
+import numpy as np
+
+from .case import _flatten, Case, decode_case_bytes
+from .column import solve_case
 from .errors import CaseError, InstabilityError, OutputError
+from .output import write_atomic
+from .presets import PRESETS
+from .resources import estimate
+from .simulation import Simulation
 
 TOP_KEYS = ("base", "name", "description", "set", "grid", "runs")
 UNITS = (("_pct_per_s", "%/s"), ("_ms", "m/s"), ("_mm", "mm"), ("_pct", "%"), ("_pa", "Pa"), ("_s", "s"), ("_m", "m"), ("_m2s", "m^2/s"))
@@ -69,8 +76,6 @@ class Sweep:
 
     def write_plan(self, directory: Path) -> None:
         """DIR/sweep.json: the runs as planned (bases resolved), which the report reads."""
-        from .output import write_atomic
-
         plan = {"sweep": str(self.path), "name": self.name, "description": self.description, "parameters": self.parameters,
                 "runs": [{"name": r.name, "base": r.base, "swept": r.swept, "overrides": r.overrides} for r in self.runs]}
         write_atomic(Path(directory) / self.PLAN, json.dumps(plan, indent=1))
@@ -115,8 +120,6 @@ def _overrides(table: Mapping[str, Any], where: str) -> dict[str, Any]:
 
 
 def _resolve_base(base: Any, where: str, folder: Path) -> str:
-    from .presets import PRESETS
-
     if not isinstance(base, str) or not base:
         raise CaseError(f'{where}: base ({base!r}) must be a preset name (see `flumesph presets`) or a case file, e.g. base = "condition-3"')
     if base in PRESETS:
@@ -226,8 +229,6 @@ def run_one(name: str, base: str, overrides: Mapping[str, Any], directory: str, 
     """Runs (or resumes, or skips when finished) one run of a sweep in `directory`; returns
     its record: name, status (completed, unstable, failed, interrupted), error, summary,
     skipped (finished before), resumed (from a checkpoint), host, wall_s. Never raises for a failure of the run itself."""
-    from .simulation import Simulation
-
     t0 = time.perf_counter()
     d = Path(directory)
     record: dict[str, Any] = {"name": name, "status": "failed", "error": None, "summary": None, "skipped": False, "resumed": False, "host": os.uname().nodename}
@@ -272,8 +273,6 @@ def table(sweep: Sweep, records: Mapping[str, Mapping[str, Any]]):
     column model's U and the summary's numbers (with their confidence intervals)."""
     import pandas as pd
 
-    from .column import solve_case
-
     rows = []
     for run in sweep.runs:
         rec = records.get(run.name, {})
@@ -302,7 +301,6 @@ def table(sweep: Sweep, records: Mapping[str, Mapping[str, Any]]):
 def write_tables(sweep: Sweep, records: Mapping[str, Mapping[str, Any]], out: Path) -> None:
     """DIR/sweep.csv (pandas) and DIR/sweep.nc (xarray, dimension `run`, units as
     attributes), written whole each time, through a temporary file."""
-    import numpy as np
     import xarray as xr
 
     df = table(sweep, records)
@@ -389,8 +387,6 @@ def run_sweep(
     or the scheduler at `scheduler`) and returns the table (see `table`); the tables are
     rewritten as each run ends."""
     from distributed import Client, LocalCluster, wait
-
-    from .resources import estimate
 
     out = Path(out)
     if out.exists() and not out.is_dir():

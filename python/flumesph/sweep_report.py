@@ -5,15 +5,20 @@ beside them), and the runs' profiles and U(t) overlaid."""
 from __future__ import annotations
 
 import html
+import json
 import math
 from pathlib import Path
 
 import numpy as np
 
+from .case import Case
 from .errors import OutputError
+from .measured import read_measured
 from .output import write_atomic
+from .figures import html_page, matplotlib_pyplot, save_figure
+from .report import write_report
 from .rundir import read_case, read_csv
-from .report import _save, html_page, matplotlib_pyplot, write_report
+from .sweep import Sweep
 
 # (column, label) of the numbers drawn against each swept parameter
 METRICS = [
@@ -67,7 +72,7 @@ def _against(df, parameter, plt, path, others=()):
     for ax in list(axes.flat)[len(metrics):]:
         ax.axis("off")
     fig.suptitle(f"the runs' numbers against {parameter} (error bars: 95 % intervals)")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def table1_figure(df, plt, path):
@@ -96,15 +101,13 @@ def table1_figure(df, plt, path):
         ax.set_ylabel(f"simulated {label}")
         ax.legend(fontsize=7)
     fig.suptitle("simulated against measured (Table 1, Table 2)")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def best_fit(df, plan, parameter: str, by: str = "velocity_msep_pct"):
     """For each base case of the sweep, the value of `parameter` whose run has the least
     `by`, with the base's h_w (m), S₀, Re = U h_w/ν and u* (m/s) (a DataFrame, index: base)."""
     import pandas as pd
-
-    from .case import Case
 
     bases = {r.name: r for r in plan.runs}
     rows = []
@@ -130,7 +133,7 @@ def _best_fit_figure(fits, parameter, plt, path):
         ax.set_xlabel(label)
     axes[0].set_ylabel(f"best-fit {parameter}")
     fig.suptitle(f"the {parameter} of least MSEP against the log law, for each base case")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _readable(directory: Path, names, name: str, damaged: dict[str, str]):
@@ -167,7 +170,7 @@ def _profiles(directory: Path, names, plt, path, measured, damaged: dict[str, st
     axes[1].set_xlabel("τ, Pa")
     axes[0].legend(fontsize=6)
     fig.suptitle("profiles over the statistics window")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _velocity_history(directory: Path, names, plt, path, damaged: dict[str, str]):
@@ -181,7 +184,7 @@ def _velocity_history(directory: Path, names, plt, path, damaged: dict[str, str]
     ax.set_ylabel("U, m/s")
     ax.legend(fontsize=6)
     ax.set_title("U(t) of each run")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _cell(v) -> str:
@@ -193,8 +196,6 @@ def _cell(v) -> str:
 def _explorer(df, parameters) -> str:
     """A plot of any number of the table against any swept parameter (or any other
     number), drawn in the page from the embedded table (SVG, no network)."""
-    import json
-
     numeric = [c for c in df.columns if c not in ("status", "error", "directory") and _numeric(df[c]) and np.isfinite(df[c].astype(float)).any()]
     if not numeric:
         return ""
@@ -233,14 +234,6 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
     """DIR/report/index.html of a sweep directory (and each completed run's own report);
     with `measured`, each run's MSEP against that profile as a column, and its points on the
     profiles."""
-    import json
-
-    import pandas as pd
-
-    from .measured import read_measured
-
-    from .sweep import Sweep
-
     directory = Path(directory)
     if not (directory / "sweep.csv").exists():
         raise OutputError(f"{directory} is not a sweep directory (no sweep.csv)")

@@ -2,6 +2,7 @@
 1D column model: the rows of docs/validation.md and of `flumesph validate`."""
 from __future__ import annotations
 
+import csv
 import io
 import math
 import warnings
@@ -13,7 +14,9 @@ import numpy as np
 from . import analysis as an
 from .case import Case
 from .column import solve_case
+from .output import write_atomic
 from .rundir import read_case, read_csv, read_netcdf, read_summary
+from .simulation import Simulation
 
 VELOCITY_TARGET_PCT = 7.0  # U against Table 1 (the data's own floor is 5.78 %: docs/validation.md, "The drag constant")
 COLUMN_TARGET_PCT = 3.0  # the SPH's U against its 1D column model
@@ -270,7 +273,7 @@ def _shares(sh: dict[str, float] | None) -> str:
 
 
 def bed_models_markdown(rows: list[dict[str, Any]]) -> str:
-    """The table of docs/validation.md "The resolved bed": per run, U against Table 1, the log
+    """The table of docs/research.md "The resolved bed": per run, U against Table 1, the log
     law (MSEP, fitted k_s), the intensities against Nezu & Nakagawa (resolved; modelled), σ
     and the PDF's shape against Table 2, the surface patterns' celerity against U, wall time."""
     head = ("| case | bed | closure | Δx mm | window s | wall s | U ± 95 %, m/s | vs Table 1 | drift %/s | MSEP % | k_s fit (T1), mm "
@@ -398,8 +401,6 @@ def dam_break_fronts(sim) -> tuple[np.ndarray, np.ndarray]:
 
 # the validation set (`flumesph validate`) ------------------------------------------------------
 def _exact_rows(quick: bool) -> list[dict[str, Any]]:
-    from .simulation import Simulation
-
     rows = []
     sim = Simulation(Case.preset("poiseuille"))
     errs = []
@@ -423,8 +424,6 @@ def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progr
     resolution-independent drag, from the column profile, 1 s: a smoke test of the pipeline,
     not a steady result; full: the presets as they are, the validated recipe at 1.5 mm, 10-28 s of flow each), writes out/validation.csv
     and out/validation.md, and returns the rows."""
-    from .simulation import Simulation
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rows = _exact_rows(quick)
@@ -456,10 +455,6 @@ def run_validation(out: Path, quick: bool = False, conditions=range(1, 9), progr
 
 
 def write_tables(rows: list[dict[str, Any]], out: Path) -> None:
-    import csv
-
-    from .output import write_atomic
-
     cols = ["check", "measured", "simulated", "unit", "error_pct", "target", "pass"]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=cols)
