@@ -5,8 +5,8 @@
 #
 #   cargo build --release -p flumesph-core --example throughput && cp target/release/examples/throughput /tmp/tp_a
 #   (change, rebuild) && cp target/release/examples/throughput /tmp/tp_b
-#   examples/ab_throughput.sh REPS STEPS THREADS "PRECISION WALLS" /tmp/tp_a /tmp/tp_b
-#   e.g. examples/ab_throughput.sh 5 300 1 "f64 mdbc" /tmp/tp_a /tmp/tp_b
+#   tools/ab_throughput.sh REPS STEPS THREADS "PRECISION WALLS" /tmp/tp_a /tmp/tp_b
+#   e.g. tools/ab_throughput.sh 5 300 1 "f64 mdbc" /tmp/tp_a /tmp/tp_b
 set -euo pipefail
 reps=$1 steps=$2 threads=$3 extra=$4
 shift 4

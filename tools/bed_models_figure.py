@@ -1,8 +1,8 @@
 """docs/figures/bed_models.png: the surface σ and U of the runs over the drag model and the
 resolved bed against the paper's Table 2 (measured, and its SPH) and Table 1, by condition
-(docs/validation.md, "The resolved bed"):
+(docs/research.md, "The resolved bed"):
 
-    python examples/bed_models_figure.py docs/figures/bed_models.png reference-runs/defaults/condition-{1,2,5,8} \\
+    python tools/bed_models_figure.py docs/figures/bed_models.png reference-runs/defaults/condition-{1,2,5,8} \\
         reference-runs/defaults/condition-{1,2,5,8}-resolved-smag ...
 
 Each run is a marker at its condition, one series per bed model, closure and Δx (and late

@@ -2,7 +2,7 @@
 (issue 5's whole-job target: depth-averaged velocity, velocity profile and shear-stress
 profile within 2 %): `flumesph.validation.run_agreement` on the two folders.
 
-Usage: python examples/compare_runs.py REFERENCE_RUN RUN [RUN ...]
+Usage: python tools/compare_runs.py REFERENCE_RUN RUN [RUN ...]
 """
 import sys
 from pathlib import Path

@@ -1,9 +1,9 @@
 """The tables of docs/validation.md from run directories (finished runs, or the small outputs
 that reference-runs/defaults.sh keeps):
 
-    python examples/conditions_table.py reference-runs/defaults/condition-*
+    python tools/conditions_table.py reference-runs/defaults/condition-*
         "The 8 conditions with the defaults"
-    python examples/conditions_table.py --beds reference-runs/defaults/condition-1 reference-runs/resolved-3mm/*
+    python tools/conditions_table.py --beds reference-runs/defaults/condition-1 reference-runs/resolved-3mm/*
         "The resolved bed": the bed models side by side
 
 Each directory needs case.toml, summary.json and profiles.csv. Runs whose summary lacks the

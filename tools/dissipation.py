@@ -1,9 +1,9 @@
 """Numerical dissipation against exact solutions: the Taylor-Green vortex's decay rate and a
-standing wave's period and amplitude loss, for the schemes asked (docs/validation.md,
+standing wave's period and amplitude loss, for the schemes asked (docs/research.md,
 "Numerical dissipation").
 
-    python examples/dissipation.py taylor-green --re 100 1000 --n 50 100 --scheme validated low-dissipation
-    python examples/dissipation.py standing-wave --dx 0.005 0.0025 --scheme validated low-dissipation
+    python tools/dissipation.py taylor-green --re 100 1000 --n 50 100 --scheme validated low-dissipation
+    python tools/dissipation.py standing-wave --dx 0.005 0.0025 --scheme validated low-dissipation
 
 Each run's timeseries.csv goes under --out (default reference-runs/dissipation/); one line per
 run is printed, and appended as JSON to OUT/results.jsonl.

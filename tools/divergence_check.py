@@ -8,13 +8,13 @@ lowest fluid particle and from the top (weights m/ρ, 1/s):
   (the kernel-gradient correction of Bonet & Lok 1999), exact for any linear velocity field;
 - `du/dy`, the corrected shear, for scale.
 A plain mean near zero while the rows still compact means the continuity equation does not
-see the strain (docs/validation.md, the drift of the ordered numerics). The corrected number
+see the strain (docs/research.md, the drift of the ordered numerics). The corrected number
 is not a reliable reference on disordered neighbourhoods: in a run without shifting it reads
 an expansion ten times the geometry's (validation.md). The snapshot holds the velocity v, not
 dr/dt, so a particle shift is in neither number. Wendland C2 or cubic spline, per the run's
 case.toml.
 
-Usage: python examples/divergence_check.py RUN_DIR K [K ...]  (snapshot numbers)
+Usage: python tools/divergence_check.py RUN_DIR K [K ...]  (snapshot numbers)
 """
 import argparse
 from pathlib import Path

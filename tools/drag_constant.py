@@ -2,7 +2,7 @@
 the column model's U for the 8 conditions at several b, and the b that makes the worst error
 least (docs/validation.md, "The drag constant"):
 
-    python examples/drag_constant.py [B ...]
+    python tools/drag_constant.py [B ...]
 
 About 1 s per value of b."""
 import sys

@@ -4,9 +4,9 @@ For each snapshot of a flume run it prints the top of the fluid (the highest flu
 each 1 cm of length, averaged, mm), the lowest fluid particle (mm), the mean fluid density
 (kg/m³) and the SPH volume Σ m/ρ (cm² per unit width). With fixed masses the SPH volume is
 conserved; when the top moves while Σ m/ρ does not, the particle spacing has drifted away
-from the particles' volumes m/ρ (docs/validation.md, the ordered numerics over 120 s).
+from the particles' volumes m/ρ (docs/research.md, the drift of the ordered numerics over 120 s).
 
-Usage: python examples/fluid_extent.py RUN_DIR [--every K]  (every K-th snapshot, default 5)
+Usage: python tools/fluid_extent.py RUN_DIR [--every K]  (every K-th snapshot, default 5)
 """
 import argparse
 from pathlib import Path

@@ -6,7 +6,7 @@ the slope between the two sizes as the bytes each particle costs. The shorter ru
 on for STEPS more steps and prints its resident set every STEPS/4 steps, so growth over a run
 shows. Linux only (reads /proc).
 
-Usage: python examples/memory_per_particle.py [--steps 8000] [--lengths 0.2 2.0] [KEY=VALUE ...]
+Usage: python tools/memory_per_particle.py [--steps 8000] [--lengths 0.2 2.0] [KEY=VALUE ...]
 """
 import argparse
 import json
@@ -28,11 +28,11 @@ length, steps, overrides = float(sys.argv[1]), int(sys.argv[2]), json.loads(sys.
 case = Case.preset("condition-1").with_overrides({**overrides, "domain.length": length})
 sim = Simulation(case)
 n = len(sim.particles()["x"])
-sim._solver.step(50)
-out = {"n": n, "rss": [(50, rss())]}
+sim.advance_to(50 * sim.dt)
+out = {"n": n, "rss": [(sim.steps, rss())]}
 for k in range(4 if steps else 0):
-    sim._solver.step(steps // 4)
-    out["rss"].append((50 + (k + 1) * (steps // 4), rss()))
+    sim.advance_to(sim.time + (steps // 4) * sim.dt)
+    out["rss"].append((sim.steps, rss()))
 print(json.dumps(out))
 """
 

@@ -4,7 +4,7 @@ wall particles take, from the change of the fluid's total momentum Σ m u.
 Fluid-fluid pair forces cancel in the sum (they are antisymmetric), so
     d(Σ m u)/dt = M g_x + Σ (drag on each particle) + (force of the walls on the fluid).
 
-Usage: python examples/momentum_budget.py [KEY=VALUE ...]   (overrides on condition-1 at
+Usage: python tools/momentum_budget.py [KEY=VALUE ...]   (overrides on condition-1 at
 Δx = 3 mm from the column profile), e.g. numerics.wall_layers=6
 """
 import sys

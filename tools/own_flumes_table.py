@@ -1,7 +1,7 @@
 """The table of docs/validation.md "Flumes of one's own": rough-bed flumes none of Table 1's,
 run with the validated recipe and nothing but their geometry (reference-runs/own-flumes.sh):
 
-    python examples/own_flumes_table.py reference-runs/own-flumes/*/
+    python tools/own_flumes_table.py reference-runs/own-flumes/*/
 
 For each run: the bed and depth, U of the SPH against its column model, the steady test, and
 k_s fitted to the log law (y from the datum, u* = (g h_w S₀)^½) on the SPH's profile and on the

@@ -15,7 +15,7 @@ the share of P̄ is what a pressure gradient exact for a uniform pressure would 
 Averages over the run's last snapshots (Wendland C2 kernel; the tensile correction, off for
 it, is left out).
 
-    python examples/pair_stress.py RUN_DIR [N_SNAPSHOTS]   (default: the last 8)
+    python tools/pair_stress.py RUN_DIR [N_SNAPSHOTS]   (default: the last 8)
 """
 import glob
 import sys

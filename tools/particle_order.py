@@ -9,7 +9,7 @@ same particles (1 while every particle sits on one of the initial lattice's rows
 the rows re-form; rows that re-form at another height bring it back up). Periodic in x with the run's period. Reads the run's
 case.toml and snapshots/particles_*.vtp only.
 
-Usage: python examples/particle_order.py RUN_DIR [RUN_DIR ...] [--every K]  (every K-th snapshot, default 3)
+Usage: python tools/particle_order.py RUN_DIR [RUN_DIR ...] [--every K]  (every K-th snapshot, default 3)
 """
 import argparse
 from pathlib import Path

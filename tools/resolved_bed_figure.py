@@ -2,7 +2,7 @@
 condition 1's spheres at Δx = 1.5 mm, in both sections, with the circles, the sphere tops
 h_d, the datum y₀ and the zero-plane the closure measures from:
 
-    python examples/resolved_bed_figure.py [OUT.png]"""
+    python tools/resolved_bed_figure.py [OUT.png]"""
 import sys
 
 import matplotlib

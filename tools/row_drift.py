@@ -5,10 +5,10 @@ line. Following each particle by its id, this prints the mean vertical displacem
 the particles of every initial row, bottom row first, at the snapshots asked for. A
 displacement that grows linearly with the row's height is a uniform vertical strain of the
 whole layer; one that sits in the top rows is a compaction from the surface
-(docs/validation.md, the drift of the ordered numerics). Compare with examples/fluid_extent.py,
+(docs/research.md, the drift of the ordered numerics). Compare with tools/fluid_extent.py,
 which shows whether Σ m/ρ moved with it. Reads the run's case.toml and snapshots only.
 
-Usage: python examples/row_drift.py RUN_DIR K [K ...]  (snapshot numbers, e.g. 6 12 18;
+Usage: python tools/row_drift.py RUN_DIR K [K ...]  (snapshot numbers, e.g. 6 12 18;
 the first snapshot, 0, is the reference)
 """
 import argparse

@@ -1,9 +1,9 @@
 """The exact-solution checks of `flumesph validate` (transient Poiseuille, the laminar
 incline, still water in a tank) and the dam break against Martin & Moyce's surge front, under
 each numerics scheme, side by side
-(docs/validation.md, "Numerical dissipation"):
+(docs/research.md, "Numerical dissipation"):
 
-    python examples/scheme_checks.py validated low-dissipation
+    python tools/scheme_checks.py validated low-dissipation
 """
 from __future__ import annotations
 

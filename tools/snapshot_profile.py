@@ -7,9 +7,9 @@ time-averaged profile (interpolated to the same heights), with the RMS and the m
 difference in % of the other run's depth-averaged velocity. A handful of instantaneous
 snapshots carries the turbulent fluctuations (a few % of U per layer and snapshot), and
 particle layers are not the Shepard probe of profiles.csv, so this is an early look, not the
-target-2 comparison (that is examples/compare_runs.py on two finished windows).
+target-2 comparison (that is tools/compare_runs.py on two finished windows).
 
-Usage: python examples/snapshot_profile.py RUN_DIR OTHER_RUN_DIR K [K ...]  (snapshot numbers)
+Usage: python tools/snapshot_profile.py RUN_DIR OTHER_RUN_DIR K [K ...]  (snapshot numbers)
 """
 import argparse
 import json

@@ -2,7 +2,7 @@
 ended the run, the U and 95 % uncertainty it would have reported, and whether that interval
 covers the whole run's U (docs/validation.md, "Stop when converged").
 
-    python examples/stop_rule.py reference-runs/defaults/condition-1-60s reference-runs/defaults/condition-8-60s
+    python tools/stop_rule.py reference-runs/defaults/condition-1-60s reference-runs/defaults/condition-8-60s
 
 The statistics window starts where the run's did; the series is timeseries.csv's
 depth-averaged velocity and surface elevation, which are the statistics samples when

@@ -2,7 +2,7 @@
 measured U with the 95 % intervals and the column model, and h_w) over the runs of
 examples/sweeps/table1.toml found in a directory (the names match reference-runs/defaults):
 
-    python examples/table1_figure.py reference-runs/defaults docs/figures/table1_defaults.png
+    python tools/table1_figure.py reference-runs/defaults docs/figures/table1_defaults.png
 """
 import sys
 from pathlib import Path

@@ -9,7 +9,7 @@ detrending would have left (the flow is uniform in x, so the x-mean trend is eac
 Prints the outer-region ratios to Nezu & Nakagawa before and after, as the bed table's
 columns (validation.bed_model_row).
 
-    python examples/trend_from_snapshots.py RUN_DIR [RUN_DIR ...]
+    python tools/trend_from_snapshots.py RUN_DIR [RUN_DIR ...]
 """
 import glob
 import json

@@ -4,12 +4,12 @@ Recomputes in NumPy, from a snapshot of the particles, the x-force that every fl
 pair contributes in the pair loop (docs/numerics.md): pressure, tensile correction, Lo & Shao
 laminar viscosity and the SPS stress (τ_xy only: the wall lattice is symmetric in x, so the
 τ_xx term nearly cancels). Summed over fluid particles and divided by the flume length, it is
-the bed friction of examples/momentum_budget.py split into its causes. Cubic spline only.
+the bed friction of tools/momentum_budget.py split into its causes. Cubic spline only.
 
 Averages over snapshots every 5 ms between consecutive times: the pair forces fluctuate with
 the acoustic field by several Pa from one snapshot to the next.
 
-Usage: python examples/wall_force.py T0,T1,T2,... [KEY=VALUE ...]  (condition-1, Δx = 3 mm,
+Usage: python tools/wall_force.py T0,T1,T2,... [KEY=VALUE ...]  (condition-1, Δx = 3 mm,
 column start, overrides as in momentum_budget.py)
 """
 import sys

@@ -1,7 +1,6 @@
 """The rough-bed model on the Python side: the eight condition presets, the statistics
 helpers and the steady-state rule (the column model: test_column.py)."""
 
-import json
 import math
 import warnings
 from pathlib import Path
@@ -124,11 +123,11 @@ def test_steady_time_rule():
 
 
 # A rough-bed flume of the user's own (issue 35): the validated recipe follows the case ----------
-GRAVEL = Path(__file__).parents[2] / "examples" / "gravel_flume.toml"
+GRAVEL = Path(__file__).parents[2] / "reference-runs" / "own-flumes" / "my-flume.toml"
 
 
 def test_a_rough_bed_flume_of_ones_own_gets_the_validated_recipe():
-    """Only the geometry written (examples/gravel_flume.toml): every field left out gets what
+    """Only the geometry written (reference-runs/own-flumes/my-flume.toml): every field left out gets what
     the condition presets get, the closure, the drag constant and form, c₀ and the protocol."""
     c = Case.from_toml(GRAVEL)
     assert (c["turbulence.model"], c["bed.unit_width"], c["bed.drag_form"]) == ("mixing-length", UNIT_WIDTH, "resolution-independent")
@@ -219,15 +218,3 @@ def test_the_column_command_says_it_once_without_numpy_warnings():
     assert "Warning" not in r.stderr  # no RuntimeWarning from NumPy
     r = run_cli("column", str(GRAVEL), "--set", "bed.drag=false", "--set", "turbulence.model=none", "--set", "fluid.viscosity=1e-12")
     assert "finds no steady flow" in one_error_line(r)
-
-
-def test_the_user_guides_worked_example_runs(tmp_path):
-    """examples/gravel_flume.toml as the user guide runs it, to 0.4 s here: from the column
-    profile it keeps the column's U (within 3 % at 0.4 s: measured +0.9 %)."""
-    out = tmp_path / "gravel"
-    r = run_cli("run", str(GRAVEL), "--out", str(out), "--no-progress", "--set", "time.t_end=0.4", "--set", "statistics.start=0.2")
-    assert r.returncode == 0, r.stderr
-    summary = json.loads((out / "summary.json").read_text())
-    column = solve_case(Case.from_toml(GRAVEL)).depth_averaged_velocity_ms
-    assert summary["depth_averaged_velocity_ms"] == pytest.approx(column, rel=0.03)
-    assert Case.from_toml(out / "case.toml") == Case.from_toml(GRAVEL).with_overrides({"time.t_end": 0.4, "statistics.start": 0.2})
