@@ -2,8 +2,8 @@
 # The 8 laboratory conditions with the defaults (`flumesph run condition-N`, no --set), the
 # table of docs/validation.md "The 8 conditions with the defaults". Two queues of one thread
 # each (same bits as any thread count), so the two cores hold both; then conditions 1 and 8
-# run on to 60 s of flow, for the protocol check of examples/compare_runs.py, and conditions
-# 1, 2, 5, 8 run over the resolved bed (issue 28; docs/validation.md, "The resolved bed"):
+# run on to 60 s of flow, for the protocol check of tools/compare_runs.py, and conditions
+# 1, 2, 5, 8 run over the resolved bed (issue 28; docs/research.md, "The resolved bed"):
 #   N        condition-N as it comes
 #   N-60s    the same to 60 s of flow
 #   N-resolved        bed.model = resolved with its mixing length, from the column profile,

@@ -30,7 +30,7 @@ for d in runs/ref15 reference-runs/ref15; do
     if finished "$d"; then REF=$d; break; fi
 done
 if [ -n "$REF" ]; then
-    .venv/bin/python examples/compare_runs.py "$REF" "$NAME"
+    .venv/bin/python tools/compare_runs.py "$REF" "$NAME"
 else
     echo "no finished reference (runs/ref15 or reference-runs/ref15): no comparison"
 fi

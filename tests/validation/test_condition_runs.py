@@ -182,7 +182,7 @@ def test_condition_1_with_the_defaults_lands_on_its_column_model(tmp_path):
 def test_ordered_numerics_reproduce_the_column_model(tmp_path):
     """With the bed friction (mdbc) and the particle disorder (Wendland C2 + shifting) removed,
     the SPH carries the stress through its closure and lands on its own 1D column model
-    (docs/validation.md, "Particle order"). Condition 1, 3 mm, c₀ 30 m/s, 30 s from the column
+    (docs/research.md, "Particle order"). Condition 1, 3 mm, c₀ 30 m/s, 30 s from the column
     start, window 15-30 s: measured (that run in mixed precision, runs/mdbc/queue_s6e.sh) U
     −1.3 % from the column's (0.293 vs 0.297 m/s; the cubic spline lands 26 % below its
     column), modelled stress within 2.4 % RMS of the linear law. Asserted: U
@@ -232,7 +232,7 @@ def test_shift_in_the_continuity_keeps_the_ordered_layer_to_its_volume():
 
 def test_mdbc_takes_less_momentum_than_the_dbc_bed():
     """The modified DBC exists to remove the DBC bed's numerical friction (numerics.md, "Wall
-    treatment"; examples/wall_force.py measured 1.8 Pa of wall force under DBC and 0.2 Pa
+    treatment"; tools/wall_force.py measured 1.8 Pa of wall force under DBC and 0.2 Pa
     under mdbc over t = 0.2-1 s, the column model's bed stress being 0.25 Pa). Same start,
     same 0.5 s (Verlet), both with 6 wall layers: the fluid's momentum loss per unit bed area
     beyond the column's balance of weight and drag is what the bed takes. Measured over the

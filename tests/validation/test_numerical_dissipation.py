@@ -1,4 +1,4 @@
-"""Numerical dissipation against exact solutions, at the resolutions docs/validation.md
+"""Numerical dissipation against exact solutions, at the resolutions docs/research.md
 ("Numerical dissipation") reports: the Taylor-Green vortex's decay rate and the standing
 wave's period and amplitude loss. Slow (a minute or two each): `pytest -m slow`.
 

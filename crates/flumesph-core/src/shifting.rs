@@ -38,7 +38,7 @@
 //! 2013, J. Comput. Phys. 241, 292-307), without its conservative momentum flux
 //! ∇·(ρ v ⊗ u_s)/ρ.
 //! Without the option the shift moves particles without changing their density, so the
-//! spacing drifts away from m/ρ (the slow expansion of docs/validation.md).
+//! spacing drifts away from m/ρ (the slow expansion of docs/research.md).
 use crate::rates::Rates;
 use crate::Real;
 

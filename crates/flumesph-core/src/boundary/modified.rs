@@ -27,7 +27,7 @@
 //! constant fixed by its history, and the clamp ratchets that constant upward whenever the
 //! fluid above thins: over a flume bed the wall densities spread to +0.9 kg/m³ (3 kPa)
 //! within a second, the fluid lifts off the bed, and the bumpy wall pressure takes the
-//! bed friction measured in docs/validation.md. mDBC walls carry the fluid's own pressure.
+//! bed friction measured in docs/research.md. mDBC walls carry the fluid's own pressure.
 use rayon::prelude::*;
 
 use crate::config::WallPlanes;

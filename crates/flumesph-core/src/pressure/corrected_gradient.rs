@@ -7,7 +7,7 @@
 //! any particle arrangement: a hydrostatic pressure gives ρ g and nothing else, where the
 //! symmetric form −Σ_b m_b (P_a/ρ_a² + P_b/ρ_b²) ∇_a W_ab adds 2(P_a/ρ_a)∇C_a, the kernel's
 //! zero-order residue ∇C = Σ_b V_b ∇W_ab ≠ 0 between disordered particles times the pressure,
-//! the numerical stress docs/validation.md measures (Wang & Hu 2025, arXiv 2507.18210, trace
+//! the numerical stress docs/research.md measures (Wang & Hu 2025, arXiv 2507.18210, trace
 //! the dissipation of free-surface SPH to that product). The price: the pair forces are not
 //! antisymmetric, so momentum is conserved only as far as the gradient is accurate, and a
 //! uniform pressure no longer pushes crowded particles apart; the transport-velocity shift
