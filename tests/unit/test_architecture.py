@@ -118,3 +118,35 @@ def test_the_circle_finder_finds_circles(graph, circle):
 def test_an_import_in_a_function_is_seen():
     tree = ast.parse("def f():\n    from .report import save\n")
     assert [m for m, _ in internal_imports(tree, "measured")] == ["report"]
+
+
+TOOLS = ROOT / "tools"
+
+
+def test_tools_use_only_public_names():
+    """tools/ reaches the package only through public names: every `from flumesph... import
+    NAME` exists and has no leading underscore, and no tool touches a private attribute."""
+    import importlib
+
+    wrong = []
+    for path in sorted(TOOLS.glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "flumesph":
+                module = importlib.import_module(node.module)
+                for a in node.names:
+                    if a.name.startswith("_") or not hasattr(module, a.name) and not _is_submodule(node.module, a.name):
+                        wrong.append(f"{path.name}:{node.lineno}: from {node.module} import {a.name}")
+            elif isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__"):
+                wrong.append(f"{path.name}:{node.lineno}: .{node.attr}")
+    assert not wrong, "tools/ uses private or missing names:\n" + "\n".join(wrong)
+
+
+def _is_submodule(package: str, name: str) -> bool:
+    return (PACKAGE / f"{name}.py").exists() and package == "flumesph"
+
+
+def test_every_tool_has_a_line_in_its_readme():
+    readme = (TOOLS / "README.md").read_text(encoding="utf-8")
+    missing = [p.name for p in sorted(TOOLS.iterdir()) if p.name != "README.md" and f"`{p.name}`" not in readme]
+    assert not missing, f"tools/README.md does not say what these answer: {missing}"
