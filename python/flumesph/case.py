@@ -551,7 +551,9 @@ class Case:
                     f"must lie inside the flume [0, domain.length = {v['domain.length']:g} m], start ≤ end"
                 )
         start = v["statistics.start"]
-        if start != "auto":
+        if start == "steady" and kind != "flume":
+            raise CaseError(f'statistics.start ("steady") needs domain.kind = "flume", not "{kind}": the window opens on the depth-averaged velocity of a flume')
+        if start not in ("auto", "steady"):
             t_end = end_time(self)
             if start >= t_end:
                 raise CaseError(

@@ -315,9 +315,12 @@ def min_window(case: CaseFields) -> float:
 def statistics_start(case: CaseFields) -> float:
     """statistics.start resolved, s: "auto" is T after a start from the column profile
     (never past half the run), otherwise the paper's t_end − 20 s when t_end ≥ 40 s, else
-    the second half of the run."""
+    the second half of the run; "steady" is not known before the run (inf: the statistics
+    open the window when the flow passes the steady test, `opening_span`)."""
     v = case["statistics.start"]
     t_end = end_time(case)
+    if v == "steady":
+        return math.inf
     if v != "auto":
         return float(v)
     if case["initial.velocity"] == "column":
@@ -327,3 +330,9 @@ def statistics_start(case: CaseFields) -> float:
     if t_end >= 40.0:
         return t_end - 20.0
     return 0.5 * t_end
+
+
+def opening_span(case: CaseFields) -> float:
+    """statistics.start = "steady": the trailing stretch of the depth-averaged velocity, s,
+    that must pass the steady test for the window to open: half of statistics.min_window."""
+    return 0.5 * min_window(case)

@@ -336,8 +336,15 @@ class Simulation:
         if self.gauges is not None:
             out.insert(0, ("surf", self.case["surface.interval"], lambda: self.gauges.sample(self)))
         if self.statistics is not None:
-            out.insert(0, ("stat", self.case["statistics.interval"], lambda: self.statistics.sample(self)))
+            out.insert(0, ("stat", self.case["statistics.interval"], self._sample_statistics))
         return out
+
+    def _sample_statistics(self) -> None:
+        opened = math.isfinite(self.statistics.start)
+        self.statistics.sample(self)
+        if not opened and math.isfinite(self.statistics.start) and self.gauges is not None:
+            # statistics.start = "steady" has just opened the window: the gauges start with it
+            self._next["surf"] = self.statistics.start
 
     def run(self, progress: bool = False) -> dict[str, Any]:
         """Runs to time.t_end with the output schedule; returns the summary. On Ctrl-C or

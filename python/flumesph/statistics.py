@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from .column import min_window, statistics_start
+from .column import min_window, opening_span, statistics_start
 from .sampling import FlowState
 from .analysis import fit_ks, log_law, mean_confidence_interval, modelled_intensities, msep, relative_drift, stress_at_level
 
@@ -59,6 +59,19 @@ def uncertainty95(t: np.ndarray, x: np.ndarray) -> dict[str, float]:
     return {"mean": mean, "ci95": ci["half_width"], "drift_pct_per_s": drift, "span_s": span, "u95": math.hypot(ci["half_width"], drift_term)}
 
 
+def trailing_is_steady(t: np.ndarray, u: np.ndarray, span: float, tolerance: float, drift_tolerance: float) -> bool:
+    """statistics.start = "steady": whether the samples of the last `span` seconds (the series
+    must reach that far back) pass `window_is_steady`, the test that opens the window."""
+    t, u = np.asarray(t, dtype=float), np.asarray(u, dtype=float)
+    if len(t) < 2 or t[-1] - t[0] < span * (1 - 1e-9):
+        return False
+    seg = t >= t[-1] - span * (1 + 1e-9)
+    ts, us = t[seg], u[seg]
+    if not np.all(np.isfinite(us)):
+        return False
+    return bool(window_is_steady(us, float(ts[-1] - ts[0]), relative_drift(ts, us), tolerance, drift_tolerance))
+
+
 def steady_time(t: np.ndarray, u: np.ndarray, window: float, tolerance: float) -> float | None:
     """The paper's steady-state rule: the first time t at which every sample of the
     depth-averaged velocity in [t − window, t] lies within ±tolerance of their mean."""
@@ -90,6 +103,9 @@ class FlumeStatistics:
         self.bin_width = 2 * case.h
         self.nbins = max(1, int(math.floor(self.length / self.bin_width)))
         self.start = statistics_start(case)
+        # statistics.start = "steady": the window opens at the first sample whose trailing
+        # `opening_span` passes the steady test (self.start is inf until then)
+        self.opens_when_steady = case["statistics.start"] == "steady"
         H = case["domain.depth"]
         nx = case["statistics.profile_columns"]
         self.px = (np.arange(nx) + 0.5) * self.length / nx
@@ -122,6 +138,10 @@ class FlumeStatistics:
         self.t.append(t)
         self.u_da.append(u_da)
         self.surface.append(surface)
+        if self.opens_when_steady and not math.isfinite(self.start):
+            case = self.case
+            if trailing_is_steady(self.t, self.u_da, opening_span(case), case["statistics.steady_tolerance"], case["statistics.drift_tolerance"]):
+                self.start = t
         if t >= self.start:
             X, Y = np.meshgrid(self.px, self.py)
             q = sim.probe(X.ravel(), Y.ravel())
@@ -264,7 +284,7 @@ class FlumeStatistics:
         t, u_da, surf, w, depth_mm, u95, h95 = (win[k] for k in ("t", "u_da", "surf", "w", "depth_mm", "u", "h"))
         finite = lambda v: v if v is not None and math.isfinite(v) else None  # noqa: E731
         out: dict[str, Any] = {
-            "statistics_start_s": self.start,
+            "statistics_start_s": self.start if math.isfinite(self.start) else None,
             "statistics_samples": int(w.sum()),
             "depth_averaged_velocity_ms": float(np.mean(u_da[w])) if w.any() else None,
             "depth_averaged_velocity_ci95_ms": finite(u95["ci95"]),

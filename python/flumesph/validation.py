@@ -85,10 +85,11 @@ def _condition_row(run: Path, case: Case, s: dict[str, Any], prof: dict[str, np.
     drift = s.get("depth_averaged_velocity_drift_pct_per_s")
     df = read_csv(run, "timeseries.csv", columns=("time_s", "depth_averaged_velocity_ms"))
     if df is not None and len(df):
-        w = df[df["time_s"] >= s["statistics_start_s"]]
-        if len(w) > 2 and drift is None:
-            slope = np.polyfit(w["time_s"], w["depth_averaged_velocity_ms"], 1)[0]
-            drift = float(100 * slope / w["depth_averaged_velocity_ms"].mean())
+        if s.get("statistics_start_s") is not None:
+            w = df[df["time_s"] >= s["statistics_start_s"]]
+            if len(w) > 2 and drift is None:
+                slope = np.polyfit(w["time_s"], w["depth_averaged_velocity_ms"], 1)[0]
+                drift = float(100 * slope / w["depth_averaged_velocity_ms"].mean())
         last = float(df["depth_averaged_velocity_ms"].iloc[-1])
     return {
         "case": case.name,

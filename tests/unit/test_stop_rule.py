@@ -71,3 +71,62 @@ def test_the_expected_wall_time_counts_the_steps_left():
     assert e["total_s"] == pytest.approx(1.012 * e["stepping_s"] + e["still_tank_s"] + 3.0)
     assert sim.summary["expected_wall_time_s"] == e["total_s"]
     assert sim.steps == 0  # the probe is a solver of its own
+
+
+# statistics.start = "steady": the window opens when the flow has settled, not at a fixed time
+def test_the_opening_test_waits_for_a_flat_trailing_stretch():
+    from flumesph.statistics import trailing_is_steady
+
+    t = np.arange(0, 4, 0.05)
+    u = np.where(t < 2, 0.2 + 0.05 * t, 0.3)  # a ramp of +25 %/s to 2 s, then flat
+    opens = [trailing_is_steady(t[: k + 1], u[: k + 1], 1.0, 0.02, 0.005) for k in range(len(t))]
+    first = t[opens.index(True)]
+    assert first == pytest.approx(3.0, abs=0.051)  # one span after the ramp ends, not before
+    assert not trailing_is_steady(t[:10], u[:10], 1.0, 0.02, 0.005)  # too short a series: no
+
+
+def test_a_steady_start_opens_the_window_when_the_test_passes_and_stops_converged(tmp_path):
+    from flumesph.statistics import trailing_is_steady
+
+    case = quick(**{"statistics.start": "steady", "statistics.tolerance": 0.02, "time.t_end": 5.0})
+    sim = flumesph.Simulation(case, out=tmp_path / "run")
+    s = sim.run()
+    start = s["statistics_start_s"]
+    st = sim.statistics
+    t, u = np.asarray(st.t), np.asarray(st.u_da)
+    k = int(np.flatnonzero(t == start)[0])
+    # the first sample at which the trailing half of the minimum window (0.25 s) is steady
+    assert trailing_is_steady(t[: k + 1], u[: k + 1], 0.25, case["statistics.steady_tolerance"], case["statistics.drift_tolerance"])
+    assert not any(trailing_is_steady(t[: j + 1], u[: j + 1], 0.25, case["statistics.steady_tolerance"], case["statistics.drift_tolerance"]) for j in range(k))
+    assert start >= 0.25 - 1e-9
+    assert s["stop_reason"] == "converged" and s["t_end_s"] < 5.0
+    assert s["t_end_s"] - start >= 0.5 - 0.05  # the minimum window still holds
+    assert s["statistics_samples"] == int(np.sum(t >= start))
+    gauges_t = np.asarray(sim.gauges.t)
+    assert gauges_t.size and gauges_t[0] >= start and gauges_t[0] - start < case["surface.interval"] + 1e-9
+
+
+def test_a_window_that_never_opens_says_so(tmp_path):
+    import json
+
+    case = quick(**{"statistics.start": "steady", "statistics.steady_tolerance": 1e-9, "time.t_end": 0.6})
+    s = flumesph.Simulation(case, out=tmp_path / "run").run()
+    assert s["statistics_start_s"] is None and s["converged"] is False and s["stop_reason"] == "t_end"
+    assert s["depth_averaged_velocity_ms"] is None
+    assert json.loads((tmp_path / "run" / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(f"summary.json holds {c}"))
+
+
+def test_a_steady_start_resumes_bit_identically(tmp_path):
+    case = quick(**{"statistics.start": "steady", "statistics.tolerance": 1e-6, "time.t_end": 0.8})
+    whole = flumesph.Simulation(case).run()
+    first = flumesph.Simulation(case.with_overrides({"time.t_end": 0.1}), out=tmp_path / "run")
+    first.run()  # ends before the window opens (0.25 s at the earliest)
+    assert first.summary["statistics_start_s"] is None
+    rest = flumesph.Simulation.load(tmp_path / "run", overrides={"time.t_end": 0.8}).run()
+    for key in ("statistics_start_s", "depth_averaged_velocity_ms", "water_depth_mm", "statistics_samples", "surface_sigma_mm"):
+        assert rest[key] == whole[key], key
+
+
+def test_a_steady_start_is_for_flumes():
+    with pytest.raises(CaseError, match=r'statistics.start \("steady"\) needs domain.kind = "flume"'):
+        flumesph.Case.preset("still-water").with_overrides({"statistics.start": "steady"})
