@@ -22,9 +22,11 @@ build: setup
 	$(VENV)/bin/maturin develop --release -q
 
 # The main job: laboratory condition 1 as it comes (the validated numerics at the paper's
-# Δx = 1.5 mm, from the column profile, statistics over T-2.5T = 3.8-9.6 s), then its report.
+# Δx = 1.5 mm, from the column profile), ended as soon as its U is known: the window opens when
+# U is steady and the run stops when U and the depth have a 95 % uncertainty within 0.5 %
+# (docs/validation.md, "Stop when converged"); then its report.
 run: build
-	$(VENV)/bin/flumesph run condition-1 --out runs/condition-1 --force
+	$(VENV)/bin/flumesph run condition-1 --out runs/condition-1 --force --set time.stop=converged --set statistics.start=steady
 	$(VENV)/bin/flumesph report runs/condition-1
 	@echo "report: runs/condition-1/report/index.html"
 

@@ -291,15 +291,16 @@ def relaxation_time(case: CaseFields) -> float | None:
 
 
 def end_time(case: CaseFields) -> float:
-    """time.t_end resolved, s: "auto" is 2.5 T after a start from the column profile (10 T,
-    a cap, with time.stop = "converged"), otherwise the paper's 120 s."""
+    """time.t_end resolved, s: "auto" is 2.5 T after a start from the column profile (with
+    time.stop = "converged" the cap, so that a run that stops when converged never runs
+    longer than the fixed window), otherwise the paper's 120 s."""
     v = case["time.t_end"]
     if v != "auto":
         return float(v)
     T = relaxation_time(case) if case["initial.velocity"] == "column" else None
     if T is None:
         return 120.0
-    return (10.0 if case["time.stop"] == "converged" else 2.5) * T
+    return 2.5 * T
 
 
 def min_window(case: CaseFields) -> float:

@@ -17,7 +17,7 @@ from . import _core
 from .analysis import fluctuations
 from .case import Case
 from .checkpoint import read_latest, write_checkpoint
-from .column import end_time, solve_case, statistics_start
+from .column import end_time, min_window, solve_case, statistics_start
 from .errors import CaseError, CheckpointError, InstabilityError, OutputError
 from .output import prepare_run_directory, profiles_csv, pvd_text, RunLock, TimeSeries, vtp_bytes, write_atomic, write_json, write_netcdf_atomic
 from .resources import check_fits
@@ -380,11 +380,14 @@ class Simulation:
                         bar.n = min(self.time, t_end)
                         rate = self.steps / self.wall_time_s if self.wall_time_s > 0 else 0.0
                         text = f"{self.steps} steps, {rate:,.0f} steps/s"
-                        if conv is not None and math.isfinite(conv["u95_fraction"]):
+                        if until_converged and not math.isfinite(self.statistics.start):
+                            text += ", window opens when U is steady"
+                        elif conv is not None and math.isfinite(conv["u95_fraction"]):
                             tol = self.case["statistics.tolerance"]
                             text += f", U ±{100 * conv['u95_fraction']:.2f} % (stop at ±{100 * tol:.2f} %)"
-                            # the interval narrows as window^-½: the window it needs, at this run's pace
-                            more = conv["window_s"] * ((conv["u95_fraction"] / tol) ** 2 - 1.0)
+                            # the interval narrows as window^-½: the window it needs, at this run's
+                            # pace, and never less than the minimum window
+                            more = max(conv["window_s"] * ((conv["u95_fraction"] / tol) ** 2 - 1.0), min_window(self.case) - conv["window_s"])
                             pace = self.time / self.wall_time_s if self.wall_time_s > 0 else 0.0
                             if more > 0 and pace > 0:
                                 text += f", ~{more / pace / 60:.1f} min to go"

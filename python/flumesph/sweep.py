@@ -33,7 +33,7 @@ import time
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -355,6 +355,13 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+def longest_first(runs: Sequence[PlannedRun], work: Mapping[str, float]) -> list[PlannedRun]:
+    """The runs in the order a sweep starts them: the longest expected wall time first (ties
+    in file order), so that on fewer workers than runs the last to start are the short ones
+    and the workers finish close together."""
+    return sorted(runs, key=lambda r: -work[r.name])
+
+
 def plan_workers(workers: int | None, threads_per_run: int, cores: int | None = None) -> int:
     """Local cluster size: `workers` (default cores // threads_per_run); CaseError when
     workers × threads per run would oversubscribe the cores."""
@@ -421,8 +428,11 @@ def run_sweep(
         print(f"expected: about {sum(work.values()) / workers / 60:.0f} min of wall time over {workers} worker(s) (at the benchmark throughput of resources.py; "
               "each run measures its own on its worker, summary.json expected_wall_time_s)", file=log)
         futures = {}
-        for r in sweep.runs:
-            fut = client.submit(run_one, r.name, r.base, r.overrides, str((out / r.name).resolve()), threads_per_run, key=f"flumesph-run-{r.name}-{time.time_ns()}", pure=False)
+        order = longest_first(sweep.runs, work)
+        for rank, r in enumerate(order):
+            # Dask starts the highest priority first: the longest runs, so the workers' queues end together
+            fut = client.submit(run_one, r.name, r.base, r.overrides, str((out / r.name).resolve()), threads_per_run,
+                                key=f"flumesph-run-{r.name}-{time.time_ns()}", pure=False, priority=len(order) - rank)
             futures[fut] = r.name
         pending = set(futures)
         bar = None

@@ -22,10 +22,10 @@ def test_the_uncertainty_adds_the_drift_across_the_window():
     assert drifting["u95"] >= 0.02 * 0.3 * 0.95 and drifting["u95"] > 3 * drifting["ci95"]
 
 
-def test_converged_caps_the_run_at_ten_relaxation_times():
+def test_converged_is_capped_at_the_fixed_windows_end():
     c = flumesph.Case.preset("condition-1").with_overrides({"time.stop": "converged"})
     fixed = flumesph.Case.preset("condition-1")
-    assert end_time(c) == pytest.approx(4 * end_time(fixed))  # 10 T against 2.5 T
+    assert end_time(c) == end_time(fixed)  # 2.5 T: stopping when converged never runs longer
     assert min_window(c) == pytest.approx(0.4 * end_time(fixed))  # T
     with pytest.raises(CaseError, match=r'time.stop \("converged"\) needs domain.kind = "flume"'):
         flumesph.Case.preset("still-water").with_overrides({"time.stop": "converged"})

@@ -16,7 +16,8 @@ import pytest
 import xarray as xr
 
 from flumesph import CaseError
-from flumesph.sweep import load_sweep, plan_workers, run_name
+from flumesph.resources import estimate
+from flumesph.sweep import load_sweep, longest_first, plan_workers, run_name
 
 from flumesph_cli import run_cli as cli
 
@@ -217,3 +218,13 @@ def test_the_shipped_sweep_files_load():
     files = sorted((Path(__file__).resolve().parents[2] / "examples" / "sweeps").glob("*.toml"))
     runs = {f.stem: len(load_sweep(f).runs) for f in files}
     assert runs == {"fig01_smagorinsky_cs": 5, "fig02_best_cs": 40, "fig07_initial_velocity": 4, "fig12_resolution": 4, "fig13_smagorinsky": 4, "table1": 8, "table1_quick": 8}
+
+
+def test_the_longest_runs_start_first(tmp_path):
+    plan = load_sweep(Path(__file__).resolve().parents[2] / "examples" / "sweeps" / "table1.toml")
+    work = {r.name: estimate(r.case(1)).wall_s for r in plan.runs}
+    order = [r.name for r in longest_first(plan.runs, work)]
+    assert order[0] == "condition-8" and order[-1] == "condition-1"  # the deepest flume first, the shallowest last
+    assert [work[n] for n in order] == sorted(work.values(), reverse=True)
+    same = longest_first(plan.runs, {r.name: 1.0 for r in plan.runs})
+    assert [r.name for r in same] == [r.name for r in plan.runs]  # ties keep the file's order
