@@ -217,7 +217,7 @@ def test_a_sweep_on_a_separately_started_scheduler_and_worker(tmp_path):
 def test_the_shipped_sweep_files_load():
     files = sorted((Path(__file__).resolve().parents[2] / "examples" / "sweeps").glob("*.toml"))
     runs = {f.stem: len(load_sweep(f).runs) for f in files}
-    assert runs == {"fig01_smagorinsky_cs": 5, "fig02_best_cs": 40, "fig07_initial_velocity": 4, "fig12_resolution": 4, "fig13_smagorinsky": 4, "table1": 8, "table1_quick": 8}
+    assert runs == {"fig01_smagorinsky_cs": 5, "fig02_best_cs": 40, "fig07_initial_velocity": 4, "fig12_resolution": 4, "fig13_smagorinsky": 4, "table1": 8, "table1_converged": 8, "table1_quick": 8}
 
 
 def test_the_longest_runs_start_first(tmp_path):
