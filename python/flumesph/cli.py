@@ -161,7 +161,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     try:  # Simulation.run stops on Ctrl-C or SIGTERM with a checkpoint, then raises KeyboardInterrupt
         expected = sim.expected_wall_time()
         if expected is not None:
-            cap = " (at most: time.stop = \"converged\" may end it sooner)" if case["time.stop"] == "converged" else ""
+            cap = ""
+            if "soonest_total_s" in expected:  # time.stop = "converged": between its soonest stop and the cap
+                cap = (f" at most, from {_duration(expected['soonest_total_s'])} (time.stop = \"converged\" ends it between "
+                       f"t = {expected['soonest_stop_s']:.3g} and {end_time(case):g} s)")
             print(
                 f"expected wall time: {_duration(expected['total_s'])}{cap}; {expected['steps']:,.0f} steps at "
                 f"{expected['particle_steps_per_s']:.3g} particle-steps/s measured here",

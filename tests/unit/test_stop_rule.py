@@ -130,3 +130,28 @@ def test_a_steady_start_resumes_bit_identically(tmp_path):
 def test_a_steady_start_is_for_flumes():
     with pytest.raises(CaseError, match=r'statistics.start \("steady"\) needs domain.kind = "flume"'):
         flumesph.Case.preset("still-water").with_overrides({"statistics.start": "steady"})
+
+
+def test_a_converged_run_expects_between_its_soonest_stop_and_its_cap():
+    from flumesph.column import opening_span
+
+    for start, opens in (("steady", None), (0.3, 0.3)):
+        case = quick(**{"statistics.start": start, "time.t_end": 2.0})
+        e = flumesph.Simulation(case).expected_wall_time(probe_s=0.2)
+        soonest = (opening_span(case) if opens is None else opens) + min_window(case)
+        assert e["soonest_stop_s"] == pytest.approx(soonest)
+        assert e["still_tank_s"] + 3.0 < e["soonest_total_s"] < e["total_s"]
+        assert e["soonest_total_s"] - e["still_tank_s"] - 3.0 == pytest.approx((e["total_s"] - e["still_tank_s"] - 3.0) * soonest / 2.0)
+
+
+def test_the_cli_gives_a_converged_runs_expected_time_as_a_range(tmp_path):
+    import re
+
+    from flumesph_cli import run_cli
+
+    r = run_cli("run", "condition-1", "--out", str(tmp_path / "run"), "--no-progress", "--set", "numerics.dx=0.003", "--set", "numerics.threads=1",
+                "--set", "time.stop=converged", "--set", "statistics.start=steady", "--set", "statistics.min_window=0.1", "--set", "time.t_end=0.3")
+    assert r.returncode == 0, r.stderr
+    line = next(l for l in r.stderr.splitlines() if l.startswith("expected wall time:"))
+    m = re.search(r'at most, from .* \(time.stop = "converged" ends it between t = ([\d.]+) and 0.3 s\)', line)
+    assert m and float(m.group(1)) == pytest.approx(0.15, abs=1e-3), line  # the steady start's 0.05 s span + the 0.1 s window
