@@ -337,3 +337,11 @@ def opening_span(case: CaseFields) -> float:
     """statistics.start = "steady": the trailing stretch of the depth-averaged velocity, s,
     that must pass the steady test for the window to open: half of statistics.min_window."""
     return 0.5 * min_window(case)
+
+
+def soonest_stop(case: CaseFields) -> float:
+    """time.stop = "converged": the earliest simulated time, s, at which the rule can end the
+    run: the window open (statistics.start, or for "steady" its `opening_span`) and
+    statistics.min_window long; never past the cap, time.t_end."""
+    opens = opening_span(case) if case["statistics.start"] == "steady" else statistics_start(case)
+    return min(end_time(case), opens + min_window(case))

@@ -17,7 +17,7 @@ from . import _core
 from .analysis import fluctuations
 from .case import Case
 from .checkpoint import read_latest, write_checkpoint
-from .column import end_time, min_window, opening_span, solve_case, statistics_start
+from .column import end_time, min_window, solve_case, soonest_stop, statistics_start
 from .errors import CaseError, CheckpointError, InstabilityError, OutputError
 from .output import prepare_run_directory, profiles_csv, pvd_text, RunLock, TimeSeries, vtp_bytes, write_atomic, write_json, write_netcdf_atomic
 from .resources import check_fits
@@ -326,11 +326,11 @@ class Simulation:
         self.expected_wall_s = total
         out = {"total_s": total, "stepping_s": stepping, "still_tank_s": still, "particle_steps_per_s": rate, "dt_s": dt, "steps": steps}
         if self.case["time.stop"] == "converged" and self.statistics is not None:
-            # the soonest the rule can end it: the window open (at its start, or after the
-            # steady start's trailing span) and the minimum window long
-            opens = opening_span(self.case) if self.statistics.opens_when_steady else self.statistics.start
+            # the soonest the rule can end it (column.soonest_stop; a window already open counts from its start)
             t_end = end_time(self.case)
-            soonest = min(t_end, max(self.time, (opens if math.isfinite(opens) else self.time) + min_window(self.case)))
+            opened = self.statistics.start if math.isfinite(self.statistics.start) else None
+            soonest = soonest_stop(self.case) if opened is None else min(t_end, opened + min_window(self.case))
+            soonest = max(self.time, soonest)
             share = (soonest - self.time) / (t_end - self.time) if t_end > self.time else 0.0
             out.update(soonest_stop_s=soonest, soonest_total_s=1.012 * stepping * share + still + 3.0)
         return out

@@ -38,7 +38,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from .case import _flatten, Case, decode_case_bytes
-from .column import solve_case
+from .column import end_time, solve_case, soonest_stop
 from .errors import CaseError, InstabilityError, OutputError
 from .output import write_atomic
 from .presets import PRESETS
@@ -355,6 +355,15 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+def _soonest_share(case: Case) -> float:
+    """The share of a run's flow time that time.stop = "converged" needs at the soonest (1 for
+    a run that goes to time.t_end)."""
+    if case["time.stop"] != "converged" or case["domain.kind"] != "flume":
+        return 1.0
+    t_end = end_time(case)
+    return soonest_stop(case) / t_end if t_end > 0 else 1.0
+
+
 def longest_first(runs: Sequence[PlannedRun], work: Mapping[str, float]) -> list[PlannedRun]:
     """The runs in the order a sweep starts them: the longest expected wall time first (ties
     in file order), so that on fewer workers than runs the last to start are the short ones
@@ -425,7 +434,9 @@ def run_sweep(
               f" × {threads_per_run} thread(s) -> {out}" + (f"\ndashboard: {link}" if link else ""), file=log)
         work = {r.name: estimate(r.case(threads_per_run)).wall_s for r in sweep.runs}
         workers = max(1, len(client.scheduler_info()["workers"]))
-        print(f"expected: about {sum(work.values()) / workers / 60:.0f} min of wall time over {workers} worker(s) (at the benchmark throughput of resources.py; "
+        soonest = {r.name: work[r.name] * _soonest_share(r.case(threads_per_run)) for r in sweep.runs}
+        converging = " (time.stop = \"converged\": from about " + f"{sum(soonest.values()) / workers / 60:.0f} min)" if soonest != work else ""
+        print(f"expected: about {sum(work.values()) / workers / 60:.0f} min of wall time over {workers} worker(s){converging} (at the benchmark throughput of resources.py; "
               "each run measures its own on its worker, summary.json expected_wall_time_s)", file=log)
         futures = {}
         order = longest_first(sweep.runs, work)

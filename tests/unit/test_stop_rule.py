@@ -155,3 +155,13 @@ def test_the_cli_gives_a_converged_runs_expected_time_as_a_range(tmp_path):
     line = next(l for l in r.stderr.splitlines() if l.startswith("expected wall time:"))
     m = re.search(r'at most, from .* \(time.stop = "converged" ends it between t = ([\d.]+) and 0.3 s\)', line)
     assert m and float(m.group(1)) == pytest.approx(0.15, abs=1e-3), line  # the steady start's 0.05 s span + the 0.1 s window
+
+
+def test_the_soonest_stop_is_the_opening_plus_the_minimum_window():
+    from flumesph.column import relaxation_time, soonest_stop
+
+    c = flumesph.Case.preset("condition-1").with_overrides({"time.stop": "converged"})
+    T = relaxation_time(c)
+    assert soonest_stop(c) == pytest.approx(2 * T)  # the window from T, at least T long
+    assert soonest_stop(c.with_overrides({"statistics.start": "steady"})) == pytest.approx(1.5 * T)  # opens after T/2 at the soonest
+    assert soonest_stop(c.with_overrides({"statistics.min_window": 100.0})) == pytest.approx(end_time(c))  # never past the cap
