@@ -24,7 +24,7 @@ case "${1:-}" in
     cp "$RUNS"/sweep.* "$KEEP/" 2>/dev/null
     for d in "$RUNS"/condition-*/; do
       n=$(basename "$d"); mkdir -p "$KEEP/$n"
-      for f in case.toml summary.json timeseries.csv profiles.csv stats.nc surface.nc; do [ -f "$d/$f" ] && cp "$d/$f" "$KEEP/$n/"; done
+      for f in case.toml summary.json timeseries.csv profiles.csv; do [ -f "$d/$f" ] && cp "$d/$f" "$KEEP/$n/"; done
       if ! grep -q '"status": "completed"' "$d/summary.json" 2>/dev/null && [ -d "$d/checkpoint" ]; then
         mkdir -p "$KEEP/$n/checkpoint" && cp "$(ls "$d"/checkpoint/checkpoint_*.npz | tail -1)" "$KEEP/$n/checkpoint/"
       fi

@@ -18,6 +18,9 @@ def main(sweep_dir: str, fixed_dir: str) -> None:
     print("|---|---|---|---|---|---|---|---|---|---|")
     total = 0.0
     for run in sorted(Path(sweep_dir).glob("condition-*")):
+        if not (run / "summary.json").exists():
+            print(f"| {run.name} | starting | | | | | | | | |")
+            continue
         s = read_summary(run)
         f = read_summary(Path(fixed_dir) / run.name)
         u, u95, fu = s.get("depth_averaged_velocity_ms"), s.get("depth_averaged_velocity_u95_ms"), f["depth_averaged_velocity_ms"]
