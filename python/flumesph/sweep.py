@@ -432,9 +432,10 @@ def run_sweep(
         link = getattr(client, "dashboard_link", None)
         print(f"{sweep.name}: {len(sweep.runs)} runs on {'a local cluster of ' + str(len(client.scheduler_info()['workers'])) + ' workers' if cluster else 'the scheduler at ' + scheduler}"
               f" × {threads_per_run} thread(s) -> {out}" + (f"\ndashboard: {link}" if link else ""), file=log)
-        work = {r.name: estimate(r.case(threads_per_run)).wall_s for r in sweep.runs}
+        cases = {r.name: r.case(threads_per_run) for r in sweep.runs}
+        work = {name: estimate(c).wall_s for name, c in cases.items()}
         workers = max(1, len(client.scheduler_info()["workers"]))
-        soonest = {r.name: work[r.name] * _soonest_share(r.case(threads_per_run)) for r in sweep.runs}
+        soonest = {name: work[name] * _soonest_share(c) for name, c in cases.items()}
         converging = " (time.stop = \"converged\": from about " + f"{sum(soonest.values()) / workers / 60:.0f} min)" if soonest != work else ""
         print(f"expected: about {sum(work.values()) / workers / 60:.0f} min of wall time over {workers} worker(s){converging} (at the benchmark throughput of resources.py; "
               "each run measures its own on its worker, summary.json expected_wall_time_s)", file=log)
