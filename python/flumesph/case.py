@@ -20,7 +20,7 @@ from . import _core
 from .column import end_time, solve_case
 from .errors import CaseError
 from .presets import PRESETS
-from .schema import BY_KEY, DRAG_BED_LOW_DISSIPATION, Field, FIELDS, LOW_DISSIPATION, RESOLVED_BED, ROUGH_BED, ROUGH_BED_MIN_SOUND_SPEED, SECTIONS, VALIDATED
+from .schema import BY_KEY, Field, FIELDS, LOW_DISSIPATION, RESOLVED_BED, ROUGH_BED, ROUGH_BED_MIN_SOUND_SPEED, SECTIONS, VALIDATED
 
 
 # A case file is a few kB; a larger one is refused before it is parsed.
@@ -233,8 +233,6 @@ class Case:
             layers.append(LOW_DISSIPATION[kind])
         if rough:
             layers.append(ROUGH_BED[scheme])
-            if scheme == "low-dissipation" and _check_field(BY_KEY["bed.model"], pick("bed.model")) == "drag":
-                layers.append(DRAG_BED_LOW_DISSIPATION)
         layers += [base, given]
         explicit = {**base, **given}
         values = {f.key: copy.deepcopy(f.default) for f in FIELDS}

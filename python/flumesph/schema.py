@@ -74,7 +74,7 @@ FIELDS: tuple[Field, ...] = (
     F("fluid.gamma", "float", 7.0, "-", "Tait exponent γ.", low=1.0, high=10.0),
     F("fluid.background_pressure", "float-or-choice", "auto", "Pa", "Background pressure p_b added to the equation of state (P = P_eos(ρ) + p_b, so ρ = ρ₀ where P = p_b): keeps the pressure positive in a flow without a free surface whose own pressure goes negative (the Taylor-Green vortex needs p_b ≥ ρ₀U²/2). \"auto\": ρ₀U² in a box (U = initial.speed or the uniform initial.velocity) under the validated and sphysics schemes, 0 under low-dissipation (its transport-velocity shift keeps the particles ordered instead) and everywhere else. Box and channel only: a free surface holds no background pressure.", low=0.0, high=1e9, choices=("auto",)),
     # numerics
-    F("numerics.scheme", "choice", "validated", "", "Which numerics the unset fields default to. validated: the numerics that reproduce the 1D column model on the rough-bed conditions (flume: Wendland C2 kernel with particle shifting, modified DBC bed of 6 layers a quarter Δx below the bed line, no density filter, Verlet; tank: Fourtakas density diffusion in place of the MLS filter; the condition presets add their protocol: column-profile start, c₀ 15 m/s, window from the relaxation time) (docs/validation.md). sphysics: the paper's SPHysics 2D numerics and protocol (cubic spline with the tensile correction, MLS filter every 30 steps, predictor-corrector; conditions: uniform start at Table 1's U, c₀ 60 m/s, 120 s, statistics after 100 s; the bed stays mdbc, the paper's DBC is numerics.boundary = \"dbc\" with numerics.wall_layers = 2). low-dissipation: the numerics that dissipate least on the exact references (docs/research.md, \"Numerical dissipation\"): in a box the transport-velocity shift in place of the background pressure (Wendland C2, no density filter, numerics.shifting = 3 with numerics.shifting_speed = \"sound\"); in a flume the validated numerics with Fourtakas density diffusion, which keeps a standing wave that the validated numerics lose, and over the drag bed (bed.model = \"drag\") the kernel-gradient-corrected pressure gradient with the transport-velocity shift (numerics.pressure_gradient = \"corrected\", numerics.shifting = 0.3, numerics.shifting_speed = \"sound\") and no density diffusion, which keep a deep, weakly forced flow on its column where the validated numerics slow it (docs/research.md, \"Lattice friction over the drag bed\"); in a tank or channel the validated numerics. Fields you set yourself win over any of them.", choices=("validated", "sphysics", "low-dissipation")),
+    F("numerics.scheme", "choice", "validated", "", "Which numerics the unset fields default to. validated: the numerics that reproduce the 1D column model on the rough-bed conditions (flume: Wendland C2 kernel with particle shifting, modified DBC bed of 6 layers a quarter Δx below the bed line, no density filter, Verlet; tank: Fourtakas density diffusion in place of the MLS filter; the condition presets add their protocol: column-profile start, c₀ 15 m/s, window from the relaxation time) (docs/validation.md). sphysics: the paper's SPHysics 2D numerics and protocol (cubic spline with the tensile correction, MLS filter every 30 steps, predictor-corrector; conditions: uniform start at Table 1's U, c₀ 60 m/s, 120 s, statistics after 100 s; the bed stays mdbc, the paper's DBC is numerics.boundary = \"dbc\" with numerics.wall_layers = 2). low-dissipation: the numerics that dissipate least on the exact references (docs/research.md, \"Numerical dissipation\"): in a box the transport-velocity shift in place of the background pressure (Wendland C2, no density filter, numerics.shifting = 3 with numerics.shifting_speed = \"sound\"); in a flume the validated numerics with Fourtakas density diffusion, which keeps a standing wave that the validated numerics lose; in a tank or channel the validated numerics. Fields you set yourself win over any of them.", choices=("validated", "sphysics", "low-dissipation")),
     F("numerics.dx", "float", 0.0015, "m", "Initial particle spacing Δx.", low=0.0, low_open=True, high=1.0),
     F("numerics.h_over_dx", "float", 1.5, "-", "Smoothing length h as a multiple of Δx.", low=1.0, high=3.0),
     F("numerics.kernel", "choice", "cubic-spline", "", "Smoothing kernel.", choices=("cubic-spline", "wendland-c2")),
@@ -236,20 +236,6 @@ ROUGH_BED: dict[str, dict[str, Any]] = {
     },
 }
 ROUGH_BED["low-dissipation"] = dict(ROUGH_BED["validated"])
-# What numerics.scheme = "low-dissipation" adds over the drag model's bed (bed.model = "drag",
-# not the resolved arcs): the kernel-gradient-corrected pressure gradient, exact for the
-# hydrostatic pressure on any arrangement, with the transport-velocity shift at Adami, Hu &
-# Adams' A = 0.3 (p_b = ρ₀c₀² at CFL 0.15) to keep the particles apart, which the difference
-# form no longer does. The symmetric form's hydrostatic pressure corrugates the rows that
-# slide over one another: in a deep, weakly forced flow (D = 25 mm spheres under 120 mm at
-# S₀ = 0.001, 1.5 mm) the flow then slows from its column at 19 % of g sin θ within a second,
-# where these numerics hold it (2 %) (docs/research.md, "Lattice friction over the drag bed").
-DRAG_BED_LOW_DISSIPATION: dict[str, Any] = {
-    "numerics.pressure_gradient": "corrected",
-    "numerics.shifting": 0.3,
-    "numerics.shifting_speed": "sound",
-    "numerics.density_diffusion": "none",
-}
 # the lowest c₀ of each scheme's rule, m/s
 ROUGH_BED_MIN_SOUND_SPEED = {"validated": 15.0, "sphysics": 60.0, "low-dissipation": 15.0}
 

@@ -151,23 +151,6 @@ def test_a_field_one_writes_wins_over_the_recipe():
     assert c["bed.unit_width"] == UNIT_WIDTH and c["initial.velocity"] == "column"
 
 
-def test_under_low_dissipation_the_drag_bed_gets_the_corrected_pressure_gradient():
-    """Over the drag bed: the corrected gradient with the transport-velocity shift at A = 0.3
-    and no density diffusion (schema.DRAG_BED_LOW_DISSIPATION), on top of the rough-bed recipe;
-    the resolved bed and a flume without spheres keep the low-dissipation flume's numerics;
-    a field one writes wins."""
-    c = Case.from_toml(GRAVEL).with_overrides({"numerics.scheme": "low-dissipation"})
-    assert (c["numerics.pressure_gradient"], c["numerics.shifting"], c["numerics.shifting_speed"], c["numerics.density_diffusion"]) == ("corrected", 0.3, "sound", "none")
-    assert (c["turbulence.model"], c["bed.drag_form"], c["initial.velocity"]) == ("mixing-length", "resolution-independent", "column")
-    assert Case.from_toml(GRAVEL)["numerics.pressure_gradient"] == "symmetric"
-    resolved = Case.preset("condition-1").with_overrides({"numerics.scheme": "low-dissipation", "bed.model": "resolved", "bed.drag": False})
-    assert (resolved["numerics.pressure_gradient"], resolved["numerics.shifting_speed"]) == ("symmetric", "flow")
-    smooth = Case.preset("flume").with_overrides({"numerics.scheme": "low-dissipation"})
-    assert (smooth["numerics.pressure_gradient"], smooth["numerics.density_diffusion"]) == ("symmetric", "fourtakas")
-    mine = c.with_overrides({"numerics.shifting": 1.0, "numerics.pressure_gradient": "symmetric"})
-    assert (mine["numerics.shifting"], mine["numerics.pressure_gradient"], mine["numerics.shifting_speed"]) == (1.0, "symmetric", "sound")
-
-
 def test_under_sphysics_a_rough_bed_flume_gets_the_papers_protocol():
     c = Case.from_toml(GRAVEL).with_overrides({"numerics.scheme": "sphysics"})
     col = solve_case(c)

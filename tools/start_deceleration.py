@@ -1,0 +1,46 @@
+"""How fast a flume run leaves its column start: −dU/dt over stretches of its first seconds,
+as a share of the forcing g sin θ (docs/research.md, "Lattice friction over the drag bed").
+The column profile is in balance with the closure and the drag, so a deceleration from it is
+a stress the numerics add; 0 is none, 1 a stress as large as the weight's pull.
+
+    python tools/start_deceleration.py RUN_DIR [RUN_DIR …] [--spans 0.5-1.5 1-4 2-6]
+
+A stretch the run has not reached is left blank.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from flumesph.rundir import read_case, read_csv
+
+
+def shares(run: str, spans: list[tuple[float, float]]) -> list[float | None]:
+    case = read_case(run)
+    ts = read_csv(run, "timeseries.csv")
+    t, u = ts["time_s"].to_numpy(), ts["depth_averaged_velocity_ms"].to_numpy()
+    forcing = case["domain.gravity"] * math.sin(math.atan(case["domain.slope"]))
+    out: list[float | None] = []
+    for t0, t1 in spans:
+        sel = (t >= t0) & (t <= t1)
+        out.append(None if t[-1] < t1 or sel.sum() < 3 else float(-np.polyfit(t[sel], u[sel], 1)[0] / forcing))
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--spans", nargs="+", default=["0.5-1.5", "1-4", "2-6"], help="stretches T0-T1, s")
+    a = ap.parse_args()
+    spans = [tuple(float(x) for x in s.split("-")) for s in a.spans]
+    print("| run | " + " | ".join(f"{t0:g}-{t1:g} s" for t0, t1 in spans) + " |")
+    print("|---|" + "---|" * len(spans))
+    for run in a.runs:
+        cells = [("" if v is None else f"{100 * v:+.1f} %") for v in shares(run, spans)]
+        print(f"| {run} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
