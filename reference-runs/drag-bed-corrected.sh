@@ -23,7 +23,7 @@ QUEUE_A=(deep-1.5mm)
 QUEUE_B=(deep-3mm deep-3mm-validated deep-3mm-a0.3 condition-1)
 
 one() {
-  local name=$1 dir=$RUNS/$1 spec=reference-runs/own-flumes/spheres-25mm-deep.toml sets=(--set numerics.threads=1)
+  local name=$1 spec=reference-runs/own-flumes/spheres-25mm-deep.toml sets=(--set numerics.threads=1)
   case $name in
     deep-1.5mm) sets+=("${CORRECTED[@]}" --set numerics.dx=0.0015) ;;
     deep-3mm) sets+=("${CORRECTED[@]}" --set numerics.dx=0.003) ;;
@@ -31,29 +31,7 @@ one() {
     deep-3mm-a0.3) sets+=("${CORRECTED[@]}" --set numerics.dx=0.003 --set numerics.shifting=0.3) ;;
     condition-1|condition-8) spec=$name; sets+=("${CORRECTED[@]}") ;;
   esac
-  finished "$dir" || finished "$KEEP/$name" && return 0
-  if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/$name/checkpoint" ]; then
-    mkdir -p "$dir" && cp -r "$KEEP/$name/." "$dir/"
-  fi
-  local t0=$(date +%s)
-  if [ -d "$dir/checkpoint" ]; then
-    $FLUMESPH run "$dir" --resume --no-progress
-  else
-    $FLUMESPH run "$spec" --out "$dir" "${sets[@]}" --no-progress
-  fi
-  echo "$name: exit $? after $(( $(date +%s) - t0 )) s of wall time" >> "$RUNS/queue.log"
+  run_or_resume "$name" "$spec" "${sets[@]}"
 }
-queue() { for n in "$@"; do one "$n" || return; done; }
 
-keep() { for dir in "$RUNS"/*/; do dir=${dir%/}; [ "$dir" = "$FROZEN" ] || keep_run "$dir" "$KEEP/$(basename "$dir")"; done; }
-
-case "${1:-status}" in
-  start) start_queues "$0" ;;
-  queue) shift; queue "$@" ;;
-  stop) pkill -TERM -f "bash $0 queue"; pkill -TERM -f "flumesph run.*$RUNS"; sleep 20; keep ;;
-  keep) keep ;;
-  status)
-    for dir in "$RUNS"/*/; do
-      python3 -c "import json; s=json.load(open('${dir}summary.json')); print('$dir', s['status'], round(s['t_end_s'],2), 's', s['steps'], 'steps', round(s['wall_time_s']), 's wall')" 2>/dev/null
-    done ;;
-esac
+queue_script "$0" "$@"

@@ -31,3 +31,42 @@ start_queues() {
   nohup bash "$1" queue "${QUEUE_B[@]}" > "$RUNS/queue_b.log" 2>&1 &
   echo "started; logs in $RUNS/queue_{a,b}.log"
 }
+
+# run_or_resume NAME SPEC [--set …]: run NAME into $RUNS/NAME from SPEC with the settings, or
+# resume it from its checkpoint (the kept one in $KEEP/NAME where the run directory has none);
+# nothing where it has finished. Logs its exit and wall time to $RUNS/queue.log.
+run_or_resume() {
+  local name=$1 spec=$2 dir=$RUNS/$1
+  shift 2
+  finished "$dir" || finished "$KEEP/$name" && return 0
+  if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/$name/checkpoint" ]; then
+    mkdir -p "$dir" && cp -r "$KEEP/$name/." "$dir/"
+  fi
+  local t0=$(date +%s)
+  if [ -d "$dir/checkpoint" ]; then
+    $FLUMESPH run "$dir" --resume --no-progress
+  else
+    $FLUMESPH run "$spec" --out "$dir" "$@" --no-progress
+  fi
+  echo "$name: exit $? after $(( $(date +%s) - t0 )) s of wall time" >> "$RUNS/queue.log"
+}
+
+# queue_script SCRIPT COMMAND [NAME …]: what a queue script (with its `one NAME`) answers:
+# start | queue NAME … | stop | keep | status
+queue_script() {
+  local script=$1
+  shift
+  case "${1:-status}" in
+    start) start_queues "$script" ;;
+    queue) shift; for n in "$@"; do one "$n" || return; done ;;
+    stop) pkill -TERM -f "bash $script queue"; pkill -TERM -f "flumesph run.*$RUNS"; sleep 20; keep_runs ;;
+    keep) keep_runs ;;
+    status)
+      for dir in "$RUNS"/*/; do
+        python3 -c "import json; s=json.load(open('${dir}summary.json')); print('$dir', s['status'], round(s['t_end_s'],2), 's', s['steps'], 'steps', round(s['wall_time_s']), 's wall')" 2>/dev/null
+      done ;;
+  esac
+}
+
+# keep_runs: keep_run for every run directory in $RUNS (not the frozen package) into $KEEP
+keep_runs() { for dir in "$RUNS"/*/; do dir=${dir%/}; [ "$dir" = "$FROZEN" ] || keep_run "$dir" "$KEEP/$(basename "$dir")"; done; }

@@ -18,36 +18,13 @@ QUEUE_A=(spheres-25mm-deep)
 QUEUE_B=(my-flume cobbles-40mm gravel-12mm)
 
 one() {
-  local name=$1 dir=$RUNS/$1 spec sets=(--set numerics.threads=1)
+  local name=$1 spec sets=(--set numerics.threads=1)
   if [ "$name" = my-flume ]; then
     spec=reference-runs/own-flumes/my-flume.toml; sets+=(--set time.t_end=3.0)
   else
     spec=$KEEP/$name.toml; sets+=(--set numerics.dx=0.0015)
   fi
-  finished "$dir" || finished "$KEEP/$name" && return 0
-  if [ ! -d "$dir/checkpoint" ] && [ -d "$KEEP/$name/checkpoint" ]; then
-    mkdir -p "$dir" && cp -r "$KEEP/$name/." "$dir/"
-  fi
-  local t0=$(date +%s)
-  if [ -d "$dir/checkpoint" ]; then
-    $FLUMESPH run "$dir" --resume --no-progress
-  else
-    $FLUMESPH run "$spec" --out "$dir" "${sets[@]}" --no-progress
-  fi
-  echo "$name: exit $? after $(( $(date +%s) - t0 )) s of wall time" >> "$RUNS/queue.log"
+  run_or_resume "$name" "$spec" "${sets[@]}"
 }
 
-queue() { for n in "$@"; do one "$n" || return; done; }
-
-keep() { for dir in "$RUNS"/*/; do dir=${dir%/}; [ "$dir" = "$FROZEN" ] || keep_run "$dir" "$KEEP/$(basename "$dir")"; done; }
-
-case "${1:-status}" in
-  start) start_queues "$0" ;;
-  queue) shift; queue "$@" ;;
-  stop) pkill -TERM -f "bash $0 queue"; pkill -TERM -f "flumesph run.*$RUNS"; sleep 20; keep ;;
-  keep) keep ;;
-  status)
-    for dir in "$RUNS"/*/; do
-      python3 -c "import json; s=json.load(open('${dir}summary.json')); print('$dir', s['status'], round(s['t_end_s'],2), 's', s['steps'], 'steps', round(s['wall_time_s']), 's wall')" 2>/dev/null
-    done ;;
-esac
+queue_script "$0" "$@"
