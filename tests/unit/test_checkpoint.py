@@ -112,7 +112,8 @@ def test_kill_during_a_checkpoint_write(tmp_path, reference):
 
 def test_ctrl_c_writes_a_checkpoint_and_says_how_to_resume(tmp_path, reference):
     out = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "flumesph", *run_args(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen([sys.executable, "-m", "flumesph", *run_args(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # as at a terminal (test_reliability)
     wait_for_checkpoint(out, proc)
     time.sleep(0.3)
     proc.send_signal(signal.SIGINT)

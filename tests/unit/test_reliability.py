@@ -163,9 +163,11 @@ def test_a_run_stopped_by_another_error_says_failed_and_why(tmp_path):
 def test_a_bad_case_and_an_interrupted_run_say_each_thing_once(tmp_path):
     assert len(stderr_lines(cli("run", "flume", "--set", "numerics.cfl=2", "--out", str(tmp_path / "b")))) == 1
     out = tmp_path / "r"
+    # SIGINT at its default in the child, as at a terminal: a suite started in the background of
+    # a non-interactive shell (`make test &`) hands down SIGINT ignored, and the Ctrl-C would be lost
     proc = subprocess.Popen(
         [sys.executable, "-m", "flumesph", "run", "flume", "--out", str(out), "--no-progress", *TINY, "--set", "time.t_end=100"],
-        stderr=subprocess.PIPE, text=True,
+        stderr=subprocess.PIPE, text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     first = proc.stderr.readline()
     time.sleep(1.0)
