@@ -9,6 +9,7 @@ transport-velocity shift it does not. Slow (two runs of about two minutes):
 The bounds: measured at 3 mm over 1-4 s, validated 9.8 % of g sin θ, corrected
 −1.3 %; f64 runs are the same bits on every x86-64, so the margins cover a change of the
 code, not the machine."""
+import math
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +33,7 @@ def deceleration_share(numerics: dict) -> float:
     t, u = sim.timeseries.column("time_s"), sim.timeseries.column("depth_averaged_velocity_ms")
     sel = (t >= 1.0) & (t <= 4.0)
     slope = np.polyfit(t[sel], u[sel], 1)[0]
-    return -slope / (case["domain.gravity"] * case["domain.slope"])
+    return -slope / (case["domain.gravity"] * math.sin(math.atan(case["domain.slope"])))
 
 
 def test_the_corrected_pressure_gradient_holds_a_deep_flume_on_its_column():
