@@ -1,5 +1,5 @@
 # What the reference-run scripts share (sourced by ref15.sh, fast15.sh, defaults.sh,
-# own-flumes.sh and drag-bed-corrected.sh; the last two take their queue commands from here).
+# own-flumes.sh, drag-bed-corrected.sh and split.sh; the last three take their queue commands from here).
 # Their numerics: Wendland C2, shifting 2.0, walls Δx/4 below the line, no density filter.
 NUMERICS=(--set 'numerics.kernel="wendland-c2"' --set numerics.shifting=2.0
           --set numerics.wall_offset=0.25 --set 'numerics.density_filter="none"')

@@ -35,14 +35,14 @@ fn stages(cr: &mut Criterion) {
     let mut d64 = Vec::new();
     cr.bench_function("force evaluation f64 (pack + pair loop)", |b| {
         b.iter(|| {
-            forces::pack(&p, s.eos(), &mut d64);
+            forces::pack(&p, s.eos(), None, &mut d64);
             forces::evaluate(&params, &list, &d64[..], &mut rates);
         })
     });
     let mut d32 = forces::mixed::MixedData::default();
     cr.bench_function("force evaluation mixed (pack + pair loop)", |b| {
         b.iter(|| {
-            forces::mixed::pack(&p, s.eos(), &mut d32, params.shift_rho());
+            forces::mixed::pack(&p, s.eos(), None, &mut d32, params.shift_rho());
             forces::evaluate(&params, &list, &d32, &mut rates);
         })
     });

@@ -84,6 +84,8 @@ pub struct Numerics {
     pub shifting_surface: Real,
     pub shifting_speed: crate::config::ShiftSpeed,
     pub pressure_gradient: crate::config::PressureGradient,
+    #[serde(default = "crate::config::default_split_margin")]
+    pub split_margin: Real,
     pub viscosity: ViscosityKind,
     pub artificial_alpha: Real,
     pub density_filter: FilterKind,
@@ -250,6 +252,8 @@ impl Case {
             shifting_continuity: n.shifting_continuity,
             shifting_speed: n.shifting_speed,
             pressure_gradient: n.pressure_gradient,
+            split_margin: n.split_margin,
+            split_surface: None,
             wall_offset: n.wall_offset,
             density_filter: n.density_filter,
             filter_interval: n.filter_interval,

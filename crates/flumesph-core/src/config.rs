@@ -136,6 +136,9 @@ pub enum PressureGradient {
     Symmetric,
     /// The kernel-gradient-corrected difference form (Bonet & Lok 1999).
     Corrected,
+    /// The symmetric form on P less a hydrostatic reference, whose gradient is added exactly
+    /// (pressure/hydrostatic_split.rs; flume, sphere bed and channel).
+    Split,
 }
 
 /// The speed particle shifting scales with (shifting.rs).
@@ -200,6 +203,10 @@ fn default_verlet_interval() -> u32 {
 
 fn default_diffusion_delta() -> Real {
     0.1
+}
+
+pub(crate) fn default_split_margin() -> Real {
+    2.0
 }
 
 fn default_shifting_surface() -> Real {
@@ -273,6 +280,13 @@ pub struct SolverConfig {
     /// The pressure-gradient term (pressure/).
     #[serde(default)]
     pub pressure_gradient: PressureGradient,
+    /// How far below the still-water surface the reference of `Split` ends, in h.
+    #[serde(default = "default_split_margin")]
+    pub split_margin: Real,
+    /// The reference surface y_r of `Split`, m (set by `Solver::from_geometry`: the still-water
+    /// surface at start less `split_margin` h).
+    #[serde(default)]
+    pub split_surface: Option<Real>,
     /// The speed the shift scales with (shifting.rs).
     #[serde(default)]
     pub shifting_speed: ShiftSpeed,
@@ -370,6 +384,8 @@ impl SolverConfig {
             shifting_continuity: false,
             shifting_speed: ShiftSpeed::Flow,
             pressure_gradient: PressureGradient::Symmetric,
+            split_margin: default_split_margin(),
+            split_surface: None,
             wall_offset: 0.0,
             density_filter: FilterKind::None,
             filter_interval: 30,
@@ -403,6 +419,17 @@ impl SolverConfig {
     /// Checks the invariants the core relies on.
     pub fn check(&self) -> Result<(), CoreError> {
         crate::cpu::Isa::resolve(self.pair_loop)?;
+        if self.pressure_gradient == PressureGradient::Split {
+            if !(self.split_margin.is_finite() && self.split_margin >= 0.0) {
+                return Err(CoreError::config("numerics.split_margin", format!("must be a number ≥ 0 (in h), got {}", self.split_margin)));
+            }
+            if self.split_surface.is_none() {
+                return Err(CoreError::config(
+                    "numerics.pressure_gradient",
+                    "\"split\" needs a still-water surface to hang its hydrostatic reference from: a flume (domain.kind = \"flume\") or a channel, built from its geometry",
+                ));
+            }
+        }
         let positive = [
             ("numerics.dx", self.dx),
             ("numerics.h", self.h),

@@ -27,6 +27,7 @@ use crate::cpu::Isa;
 use crate::eos::Eos;
 use crate::kernel::Shape;
 use crate::state::{ParticleKind, Particles};
+use crate::pressure::hydrostatic_split::Split;
 use crate::{tensile, Real};
 use rayon::prelude::*;
 
@@ -79,7 +80,7 @@ fn split(x: Real) -> (f32, f32) {
 
 /// Fills the mixed data from the state (P already from the EOS); the shift velocities only
 /// where the continuity equation reads them (`shift_rho`).
-pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData, shift_rho: bool) {
+pub fn pack(particles: &Particles, eos: &Eos, reference: Option<Split>, data: &mut MixedData, shift_rho: bool) {
     let n = particles.len();
     data.recs.resize(n, Packed32::default());
     data.exact.resize(n, [0.0; 4]);
@@ -90,7 +91,7 @@ pub fn pack(particles: &Particles, eos: &Eos, data: &mut MixedData, shift_rho: b
     data.recs.par_iter_mut().zip(data.exact.par_iter_mut()).enumerate().for_each(|(i, (d, e))| {
         let rho = particles.rho[i];
         let inv_rho2 = 1.0 / (rho * rho);
-        let p_rho2 = particles.p[i] * inv_rho2;
+        let p_rho2 = super::pair_pressure(particles, reference, i) * inv_rho2;
         let (xh, xl) = split(particles.x[i]);
         let (yh, yl) = split(particles.y[i]);
         let fluid = if particles.kind[i] == ParticleKind::Fluid { 1.0 } else { 0.0 };

@@ -28,6 +28,7 @@ use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, Periodic};
 use crate::state::{ParticleKind, Particles};
 use crate::diffusion::molteni_colagrossi_2009;
+use crate::pressure::hydrostatic_split::Split;
 use crate::{bed, tensile, Real};
 
 /// What the neighbour side of a pair needs, packed so one gather loads it all.
@@ -60,14 +61,15 @@ pub struct NeighbourData {
     pub sv: Real,
 }
 
-/// Fills the packed neighbour data from the state (P already from the EOS).
-pub fn pack(particles: &Particles, eos: &Eos, data: &mut Vec<NeighbourData>) {
+/// Fills the packed neighbour data from the state (P already from the EOS; the pair loop's
+/// P/ρ² less the hydrostatic reference where `split` is on, pressure/hydrostatic_split.rs).
+pub fn pack(particles: &Particles, eos: &Eos, split: Option<Split>, data: &mut Vec<NeighbourData>) {
     let n = particles.len();
     data.resize(n, NeighbourData::default());
     data.par_iter_mut().enumerate().for_each(|(i, d)| {
         let rho = particles.rho[i];
         let inv_rho2 = 1.0 / (rho * rho);
-        let p_rho2 = particles.p[i] * inv_rho2;
+        let p_rho2 = pair_pressure(particles, split, i) * inv_rho2;
         *d = NeighbourData {
             x: particles.x[i],
             y: particles.y[i],
@@ -91,6 +93,15 @@ pub fn pack(particles: &Particles, eos: &Eos, data: &mut Vec<NeighbourData>) {
             sv: particles.shift_v[i],
         };
     });
+}
+
+/// The pressure of particle i that the pair loop sees: P, or P − P_r(y) under the split.
+#[inline(always)]
+pub(crate) fn pair_pressure(particles: &Particles, split: Option<Split>, i: usize) -> Real {
+    match split {
+        Some(s) => particles.p[i] - s.pressure(particles.y[i]),
+        None => particles.p[i],
+    }
 }
 
 /// Constant parameters of the pair loop.
@@ -119,6 +130,8 @@ pub struct PairParams {
     /// The kernel-gradient-corrected pressure gradient in place of the symmetric one
     /// (pressure/corrected_gradient.rs).
     pub corrected_pressure: bool,
+    /// The hydrostatic reference of the split pressure term (pressure/hydrostatic_split.rs).
+    pub split: Option<Split>,
     pub gravity: [Real; 2],
     pub body_force: [Real; 2],
     pub drag: Option<DragParams>,
@@ -188,6 +201,10 @@ impl PairParams {
             shift_surface: config.shifting_surface,
             shift_continuity: config.shifting > 0.0 && config.shifting_continuity,
             corrected_pressure: config.pressure_gradient == crate::config::PressureGradient::Corrected,
+            split: config
+                .split_surface
+                .filter(|_| config.pressure_gradient == crate::config::PressureGradient::Split)
+                .map(|surface| Split { surface, rho0_g: config.rho0 * -config.gravity[1], h: config.h }),
             shift_speed: (config.shifting_speed == crate::config::ShiftSpeed::Sound).then_some(config.c0),
             gravity: config.gravity,
             body_force: config.body_force,

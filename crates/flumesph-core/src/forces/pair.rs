@@ -175,6 +175,9 @@ impl<F: Lane, const L: usize> Acc<F, L> {
             mu_max,
             shift: [0.0; 2],
         };
+        if let Some(s) = p.split {
+            out.ay += s.acceleration(ya, rho_a);
+        }
         if let Some(d) = p.drag {
             out.ax += bed::drag::acceleration(ya, ua, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
         }

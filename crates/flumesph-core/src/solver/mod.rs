@@ -98,6 +98,15 @@ impl Solver {
         config.periodic_length = layout.periodic_length;
         config.periodic_height = layout.periodic_height;
         config.wall_planes = layout.wall_planes;
+        if config.pressure_gradient == crate::config::PressureGradient::Split {
+            if !matches!(spec, GeometrySpec::Flume { .. } | GeometrySpec::SphereBed { .. } | GeometrySpec::Channel { .. }) {
+                return Err(CoreError::config(
+                    "numerics.pressure_gradient",
+                    "\"split\" hangs a hydrostatic reference from the still-water surface at start, which only a flume or a channel keeps; use \"symmetric\" or \"corrected\" here",
+                ));
+            }
+            config.split_surface = Some(layout.surface - config.split_margin * config.h);
+        }
         // None where the rows are Δx apart, so checkpoints written before the field resume.
         config.row_spacing = (layout.row_spacing != config.dx).then_some(layout.row_spacing);
         Self::new(config, layout.particles)
@@ -267,9 +276,9 @@ impl Solver {
         }
         let mixed = self.config.precision == Precision::Mixed;
         if mixed {
-            forces::mixed::pack(&self.particles, &self.eos, &mut self.data32, self.params.shift_rho());
+            forces::mixed::pack(&self.particles, &self.eos, self.params.split, &mut self.data32, self.params.shift_rho());
         } else {
-            forces::pack(&self.particles, &self.eos, &mut self.data);
+            forces::pack(&self.particles, &self.eos, self.params.split, &mut self.data);
         }
         // The pair loop on the data of the configured precision: one body for both.
         macro_rules! with_pair_data {
@@ -447,7 +456,7 @@ impl Solver {
 
     fn apply_filter(&mut self) {
         let t = Instant::now();
-        forces::pack(&self.particles, &self.eos, &mut self.data);
+        forces::pack(&self.particles, &self.eos, self.params.split, &mut self.data);
         let fallbacks = filter::apply(
             self.config.density_filter,
             &self.params,

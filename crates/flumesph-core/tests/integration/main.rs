@@ -9,3 +9,4 @@ mod diffusion;
 mod mdbc;
 mod neighbour_lists;
 mod numerics;
+mod pressure_split;

@@ -41,7 +41,7 @@ fn neighbour_list_matches_all_pairs_reference() {
             let mut p = s.particles.clone();
             list.rebuild(&mut p, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic { length: c.periodic_length, height: c.periodic_height });
             let mut data = Vec::new();
-            forces::pack(&p, s.eos(), &mut data);
+            forces::pack(&p, s.eos(), None, &mut data);
             // As configured (laminar, SPS, diffusion, shifting); artificial viscosity and the
             // tensile correction instead of the laminar term; shifting off (the f64 loop's
             // EXTRAS = false); XSPH.

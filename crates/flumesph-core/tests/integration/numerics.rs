@@ -53,7 +53,7 @@ fn every_f64_loop_this_cpu_runs_gives_the_same_bits() {
         for periodic in [false, true] {
             let (s, p, list, params) = stepped_patch(dx, kind, periodic);
             let mut data = Vec::new();
-            forces::pack(&p, s.eos(), &mut data);
+            forces::pack(&p, s.eos(), None, &mut data);
             let mut art = params;
             (art.laminar, art.artificial_alpha, art.tensile) = (false, 0.1, true);
             let mut extras = params;
@@ -95,7 +95,7 @@ fn the_eight_lane_mixed_loops_give_the_same_bits() {
             (shifted.shift_ah, shifted.shift_continuity) = (2.0 * s.config.h, true);
             for (terms, pv) in [("laminar+sps+diffusion", params), ("artificial+tensile", art), ("shift in the continuity", shifted)] {
                 let mut d32 = forces::mixed::MixedData::default();
-                forces::mixed::pack(&p, s.eos(), &mut d32, pv.shift_rho());
+                forces::mixed::pack(&p, s.eos(), None, &mut d32, pv.shift_rho());
                 let (portable, avx2) = (forced_rates(&pv, &list, &d32, Isa::Portable), forced_rates(&pv, &list, &d32, Isa::Avx2));
                 assert_same_bits(&avx2, &portable, &format!("{kind:?} periodic={periodic} {terms}"));
             }
@@ -116,9 +116,9 @@ fn mixed_precision_matches_the_f64_reference() {
         for periodic in [false, true] {
             let (s, p, list, params) = stepped_patch(dx, kind, periodic);
             let mut d64 = Vec::new();
-            forces::pack(&p, s.eos(), &mut d64);
+            forces::pack(&p, s.eos(), None, &mut d64);
             let mut d32 = forces::mixed::MixedData::default();
-            forces::mixed::pack(&p, s.eos(), &mut d32, params.shift_rho());
+            forces::mixed::pack(&p, s.eos(), None, &mut d32, params.shift_rho());
             // As configured (laminar + SPS + diffusion), and with artificial viscosity and
             // the tensile correction in place of the laminar term.
             let mut pa = params;
@@ -191,8 +191,8 @@ fn mixed_precision_matches_the_f64_reference() {
                 }
             }
             let (mut q64, mut q32) = (Vec::new(), forces::mixed::MixedData::default());
-            forces::pack(&q, s.eos(), &mut q64);
-            forces::mixed::pack(&q, s.eos(), &mut q32, pc.shift_rho());
+            forces::pack(&q, s.eos(), None, &mut q64);
+            forces::mixed::pack(&q, s.eos(), None, &mut q32, pc.shift_rho());
             let (mut c64, mut c32, mut off) = (Vec::new(), Vec::new(), Vec::new());
             forces::evaluate(&pc, &list, &q64[..], &mut c64);
             forces::evaluate(&pc, &list, &q32, &mut c32);
@@ -339,13 +339,13 @@ fn the_shift_in_the_continuity_sum_is_minus_rho_times_its_divergence() {
         let params = PairParams::new(&s.config, *s.kernel());
         assert_eq!(params.shift_continuity, on);
         let mut data = Vec::new();
-        forces::pack(&s.particles, s.eos(), &mut data);
+        forces::pack(&s.particles, s.eos(), None, &mut data);
         let reference = pair_reference::evaluate(&params, dx, &data);
         let mut list = flumesph_core::neighbours::NeighbourList::default();
         let mut q = s.particles.clone();
         list.rebuild(&mut q, c.support(), c.neighbour_skin, flumesph_core::neighbours::Periodic::default());
         let mut data2 = Vec::new();
-        forces::pack(&q, s.eos(), &mut data2);
+        forces::pack(&q, s.eos(), None, &mut data2);
         let mut rates = Vec::new();
         forces::evaluate(&params, &list, &data2[..], &mut rates);
         let pos: std::collections::BTreeMap<u32, usize> = s.particles.id.iter().enumerate().map(|(k, &id)| (id, k)).collect();
@@ -392,9 +392,9 @@ fn the_box_is_periodic_in_y_and_mixed_precision_wraps_there_too() {
     let (lo, hi) = (counts.iter().min().unwrap(), counts.iter().max().unwrap());
     assert!(hi - lo <= 4, "neighbour counts {lo}..{hi}: an edge row lost its images");
     let mut d64 = Vec::new();
-    forces::pack(&p, s.eos(), &mut d64);
+    forces::pack(&p, s.eos(), None, &mut d64);
     let mut d32 = forces::mixed::MixedData::default();
-    forces::mixed::pack(&p, s.eos(), &mut d32, params.shift_rho());
+    forces::mixed::pack(&p, s.eos(), None, &mut d32, params.shift_rho());
     // and with the corrected pressure gradient (pressure/corrected_gradient.rs): its sums
     // follow the f64 loop to the same accuracy
     let mut corrected = params;
