@@ -6,6 +6,17 @@
 #   deep-3mm     the same flume at 3 mm
 #   condition-1  condition 1 at 1.5 mm, stopped when converged, window from "steady"
 #   condition-8  condition 8 the same way (the validated numerics drift to its cap)
+#   resolved-3mm condition 1 over the resolved bed at 3 mm, Smagorinsky, from the drag model's
+#                column U, 20 s, statistics 10-20 s (research.md, "The flume's own meter")
+# and, not in the queues (`split.sh queue NAME`), condition 1 at 3 mm to 10 s (statistics from
+# 3 s), whose particle rows come apart under the split:
+#   c1-3mm-validated          the validated numerics
+#   c1-3mm-m0.5, -m2, -m5     split, numerics.split_margin 0.5, 2, 5
+#   c1-3mm-fourtakas          split, Fourtakas density diffusion
+#   c1-3mm-tv3                split, the transport-velocity shift A = 3 (shifting_speed sound)
+#   c1-3mm-tv3-fourtakas      both
+#   c1-3mm-shiftrho           split, the shift in the continuity (numerics.shifting_continuity)
+#   c1-3mm-noshift            split, no shifting
 # Two one-thread queues; a frozen copy of the package, as in defaults.sh.
 #   reference-runs/split.sh start | stop | keep | status
 set -uo pipefail
@@ -26,6 +37,18 @@ one() {
     deep-1.5mm) sets+=(--set numerics.dx=0.0015) ;;
     deep-3mm) sets+=(--set numerics.dx=0.003) ;;
     condition-1|condition-8) spec=$name; sets+=("${CONVERGED[@]}") ;;
+    c1-3mm-*) spec=condition-1; sets=(--set numerics.threads=1 --set numerics.dx=0.003 --set time.t_end=10 --set statistics.start=3)
+      case $name in
+        c1-3mm-validated) ;;
+        c1-3mm-m*) sets+=("${SPLIT[@]}" --set numerics.split_margin=${name#c1-3mm-m}) ;;
+        c1-3mm-fourtakas) sets+=("${SPLIT[@]}" --set numerics.density_diffusion=fourtakas) ;;
+        c1-3mm-tv3) sets+=("${SPLIT[@]}" --set numerics.shifting=3 --set numerics.shifting_speed=sound) ;;
+        c1-3mm-shiftrho) sets+=("${SPLIT[@]}" --set numerics.shifting_continuity=true) ;;
+        c1-3mm-noshift) sets+=("${SPLIT[@]}" --set numerics.shifting=0) ;;
+        c1-3mm-tv3-fourtakas) sets+=("${SPLIT[@]}" --set numerics.shifting=3 --set numerics.shifting_speed=sound --set numerics.density_diffusion=fourtakas) ;;
+      esac ;;
+    resolved-3mm) spec=condition-1; sets+=(--set numerics.dx=0.003 --set bed.model=resolved
+      --set turbulence.model=smagorinsky --set initial.velocity=0.2975 --set time.t_end=20 --set statistics.start=10) ;;
   esac
   run_or_resume "$name" "$spec" "${sets[@]}"
 }

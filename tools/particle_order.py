@@ -6,7 +6,9 @@ the fraction whose nearest neighbour is closer than 0.7 Δx ("paired": on the in
 every nearest neighbour is at 1 Δx) and the standard deviation of the nearest-neighbour
 distance in Δx (0 on the lattice), and the row coherence R = |mean(exp(2πi y/Δx))| of the
 same particles (1 while every particle sits on one of the initial lattice's rows, near 0 while
-the rows re-form; rows that re-form at another height bring it back up). Periodic in x with the run's period. Reads the run's
+the rows re-form; rows that re-form at another height bring it back up), and the widest band
+of height with no fluid particle in it, in Δx, with its height in mm (about 1 Δx while the
+rows stay Δx apart; more where rows have come apart). Periodic in x with the run's period. Reads the run's
 case.toml and snapshots/particles_*.vtp only.
 
 Usage: python tools/particle_order.py RUN_DIR [RUN_DIR ...] [--every K]  (every K-th snapshot, default 3)
@@ -39,5 +41,8 @@ for run in args.runs:
         nn = d[:, 1] / dx
         inner = (y > 3 * dx) & (y < np.percentile(y, 99) - 3 * dx)
         rows = abs(np.mean(np.exp(2j * np.pi * y[inner] / dx)))
-        cells.append(f"{s['time']:.0f} s: {(nn[inner] < 0.7).mean():.2f}/{nn[inner].std():.3f}/{rows:.2f}")
-    print(f"{run}: paired fraction / nearest-neighbour spread (Δx) / row coherence at " + ", ".join(cells))
+        ys = np.sort(y)
+        k = int(np.argmax(np.diff(ys)))
+        gap = f"{(ys[k + 1] - ys[k]) / dx:.2f} at {500 * (ys[k] + ys[k + 1]):.1f}"
+        cells.append(f"{s['time']:.0f} s: {(nn[inner] < 0.7).mean():.2f}/{nn[inner].std():.3f}/{rows:.2f}/{gap}")
+    print(f"{run}: paired fraction / nearest-neighbour spread (Δx) / row coherence / widest empty band (Δx) at (mm) at " + ", ".join(cells))

@@ -5,7 +5,9 @@ a stress the numerics add; 0 is none, 1 a stress as large as the weight's pull.
 
     python tools/start_deceleration.py RUN_DIR [RUN_DIR …] [--spans 0.5-1.5 1-4 2-6]
 
-A stretch the run has not reached is left blank.
+A stretch the run has not reached is left blank. The last columns give the run's end: its
+time, and how far the mean water surface has risen since the start, mm (still water keeps it;
+particle rows that come apart raise it without any change in mass or density).
 """
 from __future__ import annotations
 
@@ -29,17 +31,25 @@ def shares(run: str, spans: list[tuple[float, float]]) -> list[float | None]:
     return out
 
 
+def surface_rise(run: str) -> tuple[float, float]:
+    """The run's last time, s, and its mean surface there less at the start, mm."""
+    ts = read_csv(run, "timeseries.csv")
+    eta = ts["surface_elevation_m"].to_numpy()
+    return float(ts["time_s"].to_numpy()[-1]), 1000.0 * float(eta[-1] - eta[0])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--spans", nargs="+", default=["0.5-1.5", "1-4", "2-6"], help="stretches T0-T1, s")
     a = ap.parse_args()
     spans = [tuple(float(x) for x in s.split("-")) for s in a.spans]
-    print("| run | " + " | ".join(f"{t0:g}-{t1:g} s" for t0, t1 in spans) + " |")
-    print("|---|" + "---|" * len(spans))
+    print("| run | " + " | ".join(f"{t0:g}-{t1:g} s" for t0, t1 in spans) + " | end, s | surface rise, mm |")
+    print("|---|" + "---|" * (len(spans) + 2))
     for run in a.runs:
         cells = [("" if v is None else f"{100 * v:+.1f} %") for v in shares(run, spans)]
-        print(f"| {run} | " + " | ".join(cells) + " |")
+        t_end, rise = surface_rise(run)
+        print(f"| {run} | " + " | ".join(cells) + f" | {t_end:.1f} | {rise:+.2f} |")
 
 
 if __name__ == "__main__":
