@@ -8,6 +8,13 @@
 #   condition-8  condition 8 the same way (the validated numerics drift to its cap)
 #   resolved-3mm condition 1 over the resolved bed at 3 mm, Smagorinsky, from the drag model's
 #                column U, 20 s, statistics 10-20 s (research.md, "The flume's own meter")
+# and the split with the shift in the continuity and a margin of 5 h (SHIFTRHO5), not in the
+# queues either:
+#   deep-3mm-shiftrho-m5      the deep flume at 3 mm, to 2.5 T
+#   condition-1-shiftrho-m5   condition 1 at 1.5 mm, stopped when converged (stopped at 5.7 s)
+#   condition-1-shiftrho-m10-6.5s  the same with a margin of 10 h, to 6.5 s
+#   deep-1.5mm-shiftrho-m10   the deep flume at 1.5 mm with a margin of 10 h, to 2.5 T
+#   deep-1.5mm-shiftrho-m5    the deep flume at 1.5 mm, to 2.5 T
 # and, not in the queues (`split.sh queue NAME`), condition 1 at 3 mm to 10 s (statistics from
 # 3 s), whose particle rows come apart under the split:
 #   c1-3mm-validated          the validated numerics
@@ -17,6 +24,8 @@
 #   c1-3mm-tv3-fourtakas      both
 #   c1-3mm-shiftrho           split, the shift in the continuity (numerics.shifting_continuity)
 #   c1-3mm-noshift            split, no shifting
+#   c1-3mm-shiftrho-fourtakas the shift in the continuity and Fourtakas' diffusion
+#   c1-3mm-shiftrho-m5        the shift in the continuity, margin 5 h
 # Two one-thread queues; a frozen copy of the package, as in defaults.sh.
 #   reference-runs/split.sh start | stop | keep | status
 set -uo pipefail
@@ -27,6 +36,7 @@ KEEP=reference-runs/split
 FROZEN=$RUNS/frozen
 FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
 SPLIT=(--set numerics.pressure_gradient=split)
+SHIFTRHO5=(--set numerics.shifting_continuity=true --set numerics.split_margin=5)
 CONVERGED=(--set time.stop=converged --set statistics.start=steady)
 QUEUE_A=(deep-1.5mm)
 QUEUE_B=(deep-3mm condition-1 condition-8)
@@ -37,6 +47,11 @@ one() {
     deep-1.5mm) sets+=(--set numerics.dx=0.0015) ;;
     deep-3mm) sets+=(--set numerics.dx=0.003) ;;
     condition-1|condition-8) spec=$name; sets+=("${CONVERGED[@]}") ;;
+    deep-3mm-shiftrho-m5) sets+=("${SHIFTRHO5[@]}" --set numerics.dx=0.003) ;;
+    deep-1.5mm-shiftrho-m5) sets+=("${SHIFTRHO5[@]}" --set numerics.dx=0.0015) ;;
+    deep-1.5mm-shiftrho-m10) sets+=(--set numerics.shifting_continuity=true --set numerics.split_margin=10 --set numerics.dx=0.0015) ;;
+    condition-1-shiftrho-m10-6.5s) spec=condition-1; sets+=(--set numerics.shifting_continuity=true --set numerics.split_margin=10 --set time.t_end=6.5 --set statistics.start=1.9) ;;
+    condition-1-shiftrho-m5) spec=condition-1; sets+=("${SHIFTRHO5[@]}" "${CONVERGED[@]}") ;;
     c1-3mm-*) spec=condition-1; sets=(--set numerics.threads=1 --set numerics.dx=0.003 --set time.t_end=10 --set statistics.start=3)
       case $name in
         c1-3mm-validated) ;;
@@ -44,6 +59,8 @@ one() {
         c1-3mm-fourtakas) sets+=("${SPLIT[@]}" --set numerics.density_diffusion=fourtakas) ;;
         c1-3mm-tv3) sets+=("${SPLIT[@]}" --set numerics.shifting=3 --set numerics.shifting_speed=sound) ;;
         c1-3mm-shiftrho) sets+=("${SPLIT[@]}" --set numerics.shifting_continuity=true) ;;
+        c1-3mm-shiftrho-fourtakas) sets+=("${SPLIT[@]}" --set numerics.shifting_continuity=true --set numerics.density_diffusion=fourtakas) ;;
+        c1-3mm-shiftrho-m5) sets+=("${SPLIT[@]}" --set numerics.shifting_continuity=true --set numerics.split_margin=5) ;;
         c1-3mm-noshift) sets+=("${SPLIT[@]}" --set numerics.shifting=0) ;;
         c1-3mm-tv3-fourtakas) sets+=("${SPLIT[@]}" --set numerics.shifting=3 --set numerics.shifting_speed=sound --set numerics.density_diffusion=fourtakas) ;;
       esac ;;
