@@ -19,9 +19,9 @@ import numpy as np
 from flumesph.rundir import read_case, read_csv
 
 
-def shares(run: str, spans: list[tuple[float, float]]) -> list[float | None]:
+def shares(run: str, ts, spans: list[tuple[float, float]]) -> list[float | None]:
+    """−dU/dt over each span of the run's time series `ts`, as a share of g sin θ."""
     case = read_case(run)
-    ts = read_csv(run, "timeseries.csv")
     t, u = ts["time_s"].to_numpy(), ts["depth_averaged_velocity_ms"].to_numpy()
     forcing = case["domain.gravity"] * math.sin(math.atan(case["domain.slope"]))
     out: list[float | None] = []
@@ -31,9 +31,8 @@ def shares(run: str, spans: list[tuple[float, float]]) -> list[float | None]:
     return out
 
 
-def surface_rise(run: str) -> tuple[float, float]:
-    """The run's last time, s, and its mean surface there less at the start, mm."""
-    ts = read_csv(run, "timeseries.csv")
+def surface_rise(ts) -> tuple[float, float]:
+    """The last time of the time series `ts`, s, and its mean surface there less at the start, mm."""
     eta = ts["surface_elevation_m"].to_numpy()
     return float(ts["time_s"].to_numpy()[-1]), 1000.0 * float(eta[-1] - eta[0])
 
@@ -47,8 +46,9 @@ def main() -> None:
     print("| run | " + " | ".join(f"{t0:g}-{t1:g} s" for t0, t1 in spans) + " | end, s | surface rise, mm |")
     print("|---|" + "---|" * (len(spans) + 2))
     for run in a.runs:
-        cells = [("" if v is None else f"{100 * v:+.1f} %") for v in shares(run, spans)]
-        t_end, rise = surface_rise(run)
+        ts = read_csv(run, "timeseries.csv")
+        cells = [("" if v is None else f"{100 * v:+.1f} %") for v in shares(run, ts, spans)]
+        t_end, rise = surface_rise(ts)
         print(f"| {run} | " + " | ".join(cells) + f" | {t_end:.1f} | {rise:+.2f} |")
 
 

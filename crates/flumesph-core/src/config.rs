@@ -416,6 +416,12 @@ impl SolverConfig {
         2.0 * self.h
     }
 
+    /// The reference surface y_r of the split pressure term for a still-water surface at
+    /// `still_surface`, m: that surface less `split_margin` h (pressure/hydrostatic_split.rs).
+    pub fn split_surface_below(&self, still_surface: Real) -> Real {
+        still_surface - self.split_margin * self.h
+    }
+
     /// Checks the invariants the core relies on.
     pub fn check(&self) -> Result<(), CoreError> {
         crate::cpu::Isa::resolve(self.pair_loop)?;

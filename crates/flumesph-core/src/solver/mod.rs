@@ -105,7 +105,7 @@ impl Solver {
                     "\"split\" hangs a hydrostatic reference from the still-water surface at start, which only a flume or a channel keeps; use \"symmetric\" or \"corrected\" here",
                 ));
             }
-            config.split_surface = Some(layout.surface - config.split_margin * config.h);
+            config.split_surface = Some(config.split_surface_below(layout.surface));
         }
         // None where the rows are Δx apart, so checkpoints written before the field resume.
         config.row_spacing = (layout.row_spacing != config.dx).then_some(layout.row_spacing);

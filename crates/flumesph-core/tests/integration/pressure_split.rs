@@ -19,7 +19,7 @@ fn column(gradient: PressureGradient) -> (Vec<[Real; 5]>, Real) {
     c.gravity = [0.0, -9.81];
     c.threads = 1;
     c.pressure_gradient = gradient;
-    c.split_surface = Some(depth - c.split_margin * c.h);
+    c.split_surface = Some(c.split_surface_below(depth));
     let mut rng = Lcg(11);
     let probe = Solver::new(SolverConfig { pressure_gradient: PressureGradient::Symmetric, ..c.clone() }, Particles::default()).unwrap();
     let eos = *probe.eos();
@@ -52,17 +52,17 @@ fn the_split_term_conserves_momentum_and_carries_less_lattice_error_than_the_sym
     }
     // the interior, away from the open sides (x), the bottom and the surface band
     let interior = |r: &&[Real; 5]| r[0] > 6.0 * dx && r[0] < 34.0 * dx && r[1] > 6.0 * dx && r[1] < depth - 12.0 * dx;
-    let rms = |rates: &Vec<[Real; 5]>, k: usize, sub: Real| {
-        let v: Vec<Real> = rates.iter().filter(interior).map(|r| r[k] - sub).collect();
+    let rms = |rates: &Vec<[Real; 5]>, k: usize| {
+        let v: Vec<Real> = rates.iter().filter(interior).map(|r| r[k]).collect();
         (v.iter().map(|a| a * a).sum::<Real>() / v.len() as Real).sqrt()
     };
     // The x error: the symmetric form's is the hydrostatic pressure (up to 590 Pa here) times
     // the jitter's residue; the split's the same residue times P − P_r (ρ₀ g·2h ≈ 29 Pa plus
     // the EOS's curvature), so at least 5 times smaller over this interior (measured: 20.7 against 2.2 m/s², 9.3×).
-    let (ex_sym, ex_split) = (rms(&sym, 3, 0.0), rms(&split, 3, 0.0));
+    let (ex_sym, ex_split) = (rms(&sym, 3), rms(&split, 3));
     assert!(ex_split < ex_sym / 5.0, "rms a_x: split {ex_split} vs symmetric {ex_sym} m/s²");
     // and in y the column is held against gravity better by as much (a_y = 0 at rest;
     // measured 23.9 against 2.5 m/s²)
-    let (ey_sym, ey_split) = (rms(&sym, 4, 0.0), rms(&split, 4, 0.0));
+    let (ey_sym, ey_split) = (rms(&sym, 4), rms(&split, 4));
     assert!(ey_split < ey_sym / 5.0, "rms a_y: split {ey_split} vs symmetric {ey_sym} m/s²");
 }
