@@ -12,23 +12,16 @@ particle rows that come apart raise it without any change in mass or density).
 from __future__ import annotations
 
 import argparse
-import math
-
-import numpy as np
 
 from flumesph.rundir import read_case, read_csv
+from flumesph.validation import start_deceleration
 
 
 def shares(run: str, ts, spans: list[tuple[float, float]]) -> list[float | None]:
-    """−dU/dt over each span of the run's time series `ts`, as a share of g sin θ."""
+    """flumesph.validation.start_deceleration over each span of the run's time series `ts`."""
     case = read_case(run)
     t, u = ts["time_s"].to_numpy(), ts["depth_averaged_velocity_ms"].to_numpy()
-    forcing = case["domain.gravity"] * math.sin(math.atan(case["domain.slope"]))
-    out: list[float | None] = []
-    for t0, t1 in spans:
-        sel = (t >= t0) & (t <= t1)
-        out.append(None if t[-1] < t1 or sel.sum() < 3 else float(-np.polyfit(t[sel], u[sel], 1)[0] / forcing))
-    return out
+    return [start_deceleration(case, t, u, span) for span in spans]
 
 
 def surface_rise(ts) -> tuple[float, float]:

@@ -482,6 +482,13 @@ class Case:
                 raise CaseError(f"domain.gravity ({v['domain.gravity']:g} m/s²) must be 0 in a box: with no bed it only accelerates the whole fluid; body_force.x and body_force.y force a box flow")
         if v["fluid.background_pressure"] != 0 and kind not in ("box", "channel"):
             raise CaseError(f'fluid.background_pressure ({v["fluid.background_pressure"]:g} Pa) must be 0 for domain.kind = "{kind}": a free surface holds no background pressure (box and channel only)')
+        if v["numerics.pressure_gradient"] == "split" and kind in ("flume", "channel"):
+            key = "domain.depth" if kind == "flume" else "domain.height"
+            if v["numerics.split_margin"] >= v[key]:
+                raise CaseError(
+                    f"numerics.split_margin ({v['numerics.split_margin']:g} m) must be below the water depth {key} ({v[key]:g} m): "
+                    "the hydrostatic reference would end below the bed and the split would change nothing"
+                )
         if v["time.stop"] == "converged" and kind != "flume":
             raise CaseError(f'time.stop ("converged") needs domain.kind = "flume", not "{kind}": the rule is on the depth-averaged velocity of a flume')
         if v["initial.velocity"] == "taylor-green":

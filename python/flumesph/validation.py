@@ -31,6 +31,21 @@ def bed_stress(case: Case, surface: float) -> tuple[float, float]:
     return an.bed_shear_stress(case["fluid.density"], case["domain.gravity"], math.sin(math.atan(case["domain.slope"])), surface, hd), hd
 
 
+def start_deceleration(case: Case, t: np.ndarray, u: np.ndarray, span: tuple[float, float]) -> float | None:
+    """How fast a flume run leaves its column start over `span` (t0, t1), s: −dU/dt from a
+    straight-line fit of the depth-averaged velocity `u` (m/s) at times `t` (s), as a share of
+    the forcing g sin θ (docs/research.md, "Lattice friction over the drag bed"). The column
+    profile is in balance with the closure and the drag, so a deceleration from it is a stress
+    the numerics add: 0 is none, 1 a stress as large as the weight's pull. None where the run
+    has not reached t1 or holds fewer than 3 samples in the span."""
+    t0, t1 = span
+    sel = (t >= t0) & (t <= t1)
+    if len(t) == 0 or t[-1] < t1 or sel.sum() < 3:
+        return None
+    forcing = case["domain.gravity"] * math.sin(math.atan(case["domain.slope"]))
+    return float(-np.polyfit(t[sel], u[sel], 1)[0] / forcing)
+
+
 def run_surface(case: Case, summary: dict[str, Any]) -> float:
     """Mean surface elevation of a run, m above y = 0: summary.json's water depth (measured
     from the case's datum) plus the datum; NaN if the run has no depth."""

@@ -12,9 +12,11 @@ def test_a_tank_has_no_still_surface_to_hang_the_reference_from():
         Simulation(case)
 
 
-def test_the_margin_must_be_a_depth():
+def test_the_margin_must_be_a_depth_within_the_water():
     with pytest.raises(CaseError, match=r"numerics.split_margin"):
         Case.preset("condition-1").with_overrides({"numerics.pressure_gradient": "split", "numerics.split_margin": -1.0})
+    with pytest.raises(CaseError, match=r"numerics.split_margin \(0.1 m\) must be below the water depth domain.depth"):
+        Case.preset("condition-1").with_overrides({"numerics.pressure_gradient": "split", "numerics.split_margin": 0.1})
 
 
 def test_a_flume_runs_with_it_and_its_case_says_so(tmp_path):
@@ -23,4 +25,4 @@ def test_a_flume_runs_with_it_and_its_case_says_so(tmp_path):
         "statistics.start": 0.0, "statistics.interval": 0.01, "numerics.threads": 1})
     Simulation(case, out=tmp_path / "r").run()
     kept = Case.from_toml(tmp_path / "r" / "case.toml")
-    assert (kept["numerics.pressure_gradient"], kept["numerics.split_margin"]) == ("split", 2.0)
+    assert (kept["numerics.pressure_gradient"], kept["numerics.split_margin"]) == ("split", 0.0225)

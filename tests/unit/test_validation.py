@@ -1,13 +1,14 @@
 """flumesph.validation: the agreement of two runs' profiles on known inputs, and the rows of
 the bed-model table read from real (tiny) run directories."""
 import json
+import math
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from flumesph import Case, Simulation, analysis as an
-from flumesph.validation import bed_model_row, bed_models_markdown, profile_agreement
+from flumesph.validation import bed_model_row, bed_models_markdown, profile_agreement, start_deceleration
 
 
 def test_profile_agreement_measures_what_it_names():
@@ -122,3 +123,14 @@ def test_stress_budget_splits_the_needed_stress_into_its_carriers(runs, tmp_path
     top, dx = case.roughness_top, case["numerics.dx"]
     sel = (y > top + 2 * dx) & (y < H - 2 * dx) & np.isfinite(b["dispersive_pa"])
     assert sh["numerical_viscosity_m2s"] == pytest.approx(np.mean(b["rest_pa"][sel]) / (1000.0 * 0.5), rel=1e-9)
+
+
+def test_start_deceleration_is_the_fitted_slowing_as_a_share_of_the_forcing():
+    case = Case.preset("condition-1")
+    forcing = case["domain.gravity"] * math.sin(math.atan(case["domain.slope"]))
+    t = np.linspace(0.0, 6.0, 301)
+    u = 0.3 - 0.2 * forcing * t + 1e-4 * np.sin(40 * t)  # slowing at a fifth of g sin θ, with a ripple
+    assert start_deceleration(case, t, u, (1.0, 4.0)) == pytest.approx(0.2, abs=2e-3)
+    assert start_deceleration(case, t, 0.3 + 0.0 * t, (1.0, 4.0)) == pytest.approx(0.0, abs=1e-12)
+    # a span the run has not reached is no number
+    assert start_deceleration(case, t, u, (4.0, 9.0)) is None

@@ -9,13 +9,12 @@ transport-velocity shift it does not. Slow (two runs of about two minutes):
 The bounds: measured at 3 mm over 1-4 s, validated 9.8 % of g sin θ, corrected
 −1.3 %; f64 runs are the same bits on every x86-64, so the margins cover a change of the
 code, not the machine."""
-import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from flumesph import Case, Simulation
+from flumesph.validation import start_deceleration
 
 pytestmark = pytest.mark.slow
 
@@ -30,10 +29,9 @@ def deceleration_share(numerics: dict) -> float:
     case = Case.from_toml(DEEP).with_overrides({**numerics, "numerics.dx": 0.003, "time.t_end": 4.0, "numerics.threads": 2})
     sim = Simulation(case)
     sim.run(progress=False)
-    t, u = sim.timeseries.column("time_s"), sim.timeseries.column("depth_averaged_velocity_ms")
-    sel = (t >= 1.0) & (t <= 4.0)
-    slope = np.polyfit(t[sel], u[sel], 1)[0]
-    return -slope / (case["domain.gravity"] * math.sin(math.atan(case["domain.slope"])))
+    share = start_deceleration(case, sim.timeseries.column("time_s"), sim.timeseries.column("depth_averaged_velocity_ms"), (1.0, 4.0))
+    assert share is not None
+    return share
 
 
 def test_the_corrected_pressure_gradient_holds_a_deep_flume_on_its_column():

@@ -206,7 +206,7 @@ fn default_diffusion_delta() -> Real {
 }
 
 pub(crate) fn default_split_margin() -> Real {
-    2.0
+    0.0225
 }
 
 fn default_shifting_surface() -> Real {
@@ -280,11 +280,11 @@ pub struct SolverConfig {
     /// The pressure-gradient term (pressure/).
     #[serde(default)]
     pub pressure_gradient: PressureGradient,
-    /// How far below the still-water surface the reference of `Split` ends, in h.
+    /// How far below the still-water surface the reference of `Split` ends, m.
     #[serde(default = "default_split_margin")]
     pub split_margin: Real,
     /// The reference surface y_r of `Split`, m (set by `Solver::from_geometry`: the still-water
-    /// surface at start less `split_margin` h).
+    /// surface at start less `split_margin`).
     #[serde(default)]
     pub split_surface: Option<Real>,
     /// The speed the shift scales with (shifting.rs).
@@ -417,9 +417,9 @@ impl SolverConfig {
     }
 
     /// The reference surface y_r of the split pressure term for a still-water surface at
-    /// `still_surface`, m: that surface less `split_margin` h (pressure/hydrostatic_split.rs).
+    /// `still_surface`, m: that surface less `split_margin` (pressure/hydrostatic_split.rs).
     pub fn split_surface_below(&self, still_surface: Real) -> Real {
-        still_surface - self.split_margin * self.h
+        still_surface - self.split_margin
     }
 
     /// Checks the invariants the core relies on.
@@ -427,7 +427,7 @@ impl SolverConfig {
         crate::cpu::Isa::resolve(self.pair_loop)?;
         if self.pressure_gradient == PressureGradient::Split {
             if !(self.split_margin.is_finite() && self.split_margin >= 0.0) {
-                return Err(CoreError::config("numerics.split_margin", format!("must be a number ≥ 0 (in h), got {}", self.split_margin)));
+                return Err(CoreError::config("numerics.split_margin", format!("must be a depth ≥ 0 m, got {}", self.split_margin)));
             }
             if self.split_surface.is_none() {
                 return Err(CoreError::config(

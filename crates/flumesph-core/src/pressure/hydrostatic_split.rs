@@ -4,7 +4,7 @@
 //!   dv_a/dt = −Σ_b m_b (P'_a/ρ_a² + P'_b/ρ_b²) ∇_a W_ab − (1/ρ_a) dP_r/dy(y_a) ŷ,
 //!   P' = P − P_r(y),  P_r(y) = ρ₀ g cosθ s(y_r − y),
 //!
-//! with y_r the still-water surface at start lowered by `split_margin` h, and s the ramp
+//! with y_r the still-water surface at start lowered by `split_margin` (m), and s the ramp
 //! s(d) = 0 (d ≤ 0), d²/(2h) (0 < d < h), d − h/2 (d ≥ h), so that P_r and its gradient are
 //! continuous. In the continuum the two parts add up to −∇P/ρ whatever P_r is. Between
 //! disordered particles the symmetric form adds 2P times the kernel's zero-order residue

@@ -19,6 +19,7 @@ fn column(gradient: PressureGradient) -> (Vec<[Real; 5]>, Real) {
     c.gravity = [0.0, -9.81];
     c.threads = 1;
     c.pressure_gradient = gradient;
+    c.split_margin = 2.0 * c.h; // 3 mm: the reference ends 3 mm below the surface
     c.split_surface = Some(c.split_surface_below(depth));
     let mut rng = Lcg(11);
     let probe = Solver::new(SolverConfig { pressure_gradient: PressureGradient::Symmetric, ..c.clone() }, Particles::default()).unwrap();
