@@ -14,7 +14,9 @@
 #   deep-3mm-shiftrho-m5      the deep flume at 3 mm, to 2.5 T
 #   condition-1-shiftrho-m5   condition 1 at 1.5 mm, stopped when converged (stopped at 5.7 s)
 #   condition-1-shiftrho-m10-6.5s  the same with a margin of 10 h, to 6.5 s
-#   deep-1.5mm-shiftrho-m10   the deep flume at 1.5 mm with a margin of 10 h, to 2.5 T
+#   deep-1.5mm-shiftrho-m10   the deep flume at 1.5 mm with a margin of 10 h, to 2.5 T (stopped at
+#                             14 s, after its drag layer went noisy at 12.2 s; no checkpoint)
+#   deep-1.5mm-shiftrho-fourtakas  the same with Fourtakas' density diffusion
 #   deep-1.5mm-shiftrho-m5    the deep flume at 1.5 mm, to 2.5 T
 #   condition-1-shiftrho-m10, condition-8-shiftrho-m10  conditions 1 and 8 at 1.5 mm, margin 10 h,
 #                             stopped when converged, window from "steady"
@@ -54,6 +56,7 @@ one() {
     deep-3mm-shiftrho-m5) sets+=("${SHIFTRHO[@]}" --set numerics.dx=0.003) ;;
     deep-1.5mm-shiftrho-m5) sets+=(--set numerics.shifting_continuity=true --set numerics.split_margin=0.01125 --set numerics.dx=0.0015) ;;
     deep-1.5mm-shiftrho-m10) sets+=("${SHIFTRHO[@]}" --set numerics.dx=0.0015) ;;
+    deep-1.5mm-shiftrho-fourtakas) sets+=("${SHIFTRHO[@]}" --set numerics.density_diffusion=fourtakas --set numerics.dx=0.0015) ;;
     condition-1-shiftrho-m10-6.5s) spec=condition-1; sets+=("${SHIFTRHO[@]}" --set time.t_end=6.5 --set statistics.start=1.9) ;;
     condition-1-shiftrho-m10|condition-8-shiftrho-m10) spec=${name%-shiftrho-m10}; sets+=("${SHIFTRHO[@]}" "${CONVERGED[@]}") ;;
     condition-1-shiftrho-m5) spec=condition-1; sets+=(--set numerics.shifting_continuity=true --set numerics.split_margin=0.01125 "${CONVERGED[@]}") ;;

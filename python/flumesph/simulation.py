@@ -56,6 +56,7 @@ class Simulation:
         self._initial = core_initial(case)
         self._solver = _core.Solver(case.to_dict(), self._initial)  # the core reads the schema's sections (crates/flumesph-core/src/case.rs)
         self.expected_wall_s: float | None = None  # set by `expected_wall_time`
+        self.expected_soonest_wall_s: float | None = None  # the same to the soonest converged stop
         self.stop_reason: str | None = None  # set by `run`: "converged" or "t_end"
         self.out = Path(out) if out is not None else None
         self.timeseries = TimeSeries()
@@ -333,6 +334,7 @@ class Simulation:
             soonest = max(self.time, soonest)
             share = (soonest - self.time) / (t_end - self.time) if t_end > self.time else 0.0
             out.update(soonest_stop_s=soonest, soonest_total_s=1.012 * stepping * share + still + 3.0)
+            self.expected_soonest_wall_s = out["soonest_total_s"]
         return out
 
     def _schedules(self, t_end: float) -> list[tuple[str, float, Any]]:
@@ -523,6 +525,9 @@ class Simulation:
             "wall_time_s": self.wall_time_s,
             # the estimate printed before the run (`expected_wall_time`; null if not made)
             "expected_wall_time_s": self.expected_wall_s,
+            # under time.stop = "converged": the same estimate to the soonest the rule can end it
+            # (null otherwise); the run's wall time is expected between the two
+            "expected_soonest_wall_time_s": self.expected_soonest_wall_s,
             "particle_steps_per_s": n * self.steps / self.wall_time_s if self.wall_time_s > 0 else None,
             "threads": self._solver.threads,
             "active_threads": self._solver.active_threads,

@@ -273,7 +273,7 @@ def write_sweep_report(directory: str | Path, measured: str | Path | None = None
     figures.append(_profiles(directory, done, plt, out / "profiles.png", data, damaged))
     figures.append(_velocity_history(directory, list(df.index), plt, out / "velocity_history.png", damaged))
     left_out = "".join(f'<p class="warning">Left out of this report: {html.escape(n)}: {html.escape(why)}</p>' for n, why in damaged.items())
-    columns = ["status", *[p for p in plan.parameters if p in df], *[c for c in ("depth_averaged_velocity_ms", "depth_averaged_velocity_ci95_ms", "column_velocity_ms", "velocity_error_pct", "column_velocity_error_pct", "water_depth_mm", "velocity_msep_pct", "measured_msep_pct", "expected_wall_time_s", "wall_time_s", "error") if c in df]]
+    columns = ["status", *[p for p in plan.parameters if p in df], *[c for c in ("depth_averaged_velocity_ms", "depth_averaged_velocity_ci95_ms", "column_velocity_ms", "velocity_error_pct", "column_velocity_error_pct", "water_depth_mm", "velocity_msep_pct", "measured_msep_pct", "expected_soonest_wall_time_s", "expected_wall_time_s", "wall_time_s", "error") if c in df]]
     head = "".join(f"<th>{html.escape(c)}</th>" for c in ["run", *columns])
     body = []
     for name, row in df.iterrows():

@@ -50,7 +50,7 @@ def wait_for_checkpoint(out: Path, proc, timeout=60.0):
 def deterministic(out: Path) -> dict:
     """Every output of a run directory that must not depend on interruptions."""
     summary = json.loads((out / "summary.json").read_text())
-    for k in ("wall_time_s", "particle_steps_per_s", "expected_wall_time_s"):
+    for k in ("wall_time_s", "particle_steps_per_s", "expected_wall_time_s", "expected_soonest_wall_time_s"):
         summary.pop(k)
     files = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file() and "checkpoint" not in p.parts and p.name != RunLock.NAME}
     files.pop("summary.json")

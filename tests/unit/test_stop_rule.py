@@ -70,6 +70,7 @@ def test_the_expected_wall_time_counts_the_steps_left():
     assert e["still_tank_s"] > 0  # condition 1 has surface gauges: its noise floor is measured
     assert e["total_s"] == pytest.approx(1.012 * e["stepping_s"] + e["still_tank_s"] + 3.0)
     assert sim.summary["expected_wall_time_s"] == e["total_s"]
+    assert sim.summary["expected_soonest_wall_time_s"] is None  # no converged stop to expect
     assert sim.steps == 0  # the probe is a solver of its own
 
 
@@ -137,7 +138,9 @@ def test_a_converged_run_expects_between_its_soonest_stop_and_its_cap():
 
     for start, opens in (("steady", None), (0.3, 0.3)):
         case = quick(**{"statistics.start": start, "time.t_end": 2.0})
-        e = flumesph.Simulation(case).expected_wall_time(probe_s=0.2)
+        sim = flumesph.Simulation(case)
+        e = sim.expected_wall_time(probe_s=0.2)
+        assert (sim.summary["expected_soonest_wall_time_s"], sim.summary["expected_wall_time_s"]) == (e["soonest_total_s"], e["total_s"])
         soonest = (opening_span(case) if opens is None else opens) + min_window(case)
         assert e["soonest_stop_s"] == pytest.approx(soonest)
         assert e["still_tank_s"] + 3.0 < e["soonest_total_s"] < e["total_s"]
