@@ -174,8 +174,8 @@ def _check_field(f: Field, value: Any) -> Any:
 
 
 def _sphere_bed(kind: str, drag: bool, model: str) -> bool:
-    """A flume with a bed of spheres, as a drag term or resolved (`Case.sphere_bed`)."""
-    return kind == "flume" and (bool(drag) or model == "resolved")
+    """A flume with a bed of spheres, as a drag term, resolved or hybrid (`Case.sphere_bed`)."""
+    return kind == "flume" and (bool(drag) or model in ("resolved", "hybrid"))
 
 
 def _preset_name(name: Any, what: str) -> str:
@@ -239,7 +239,7 @@ class Case:
         for layer in layers:
             for k, v in layer.items():
                 values[k] = _check_field(BY_KEY[k], v)
-        if values["bed.model"] == "resolved":
+        if values["bed.model"] in ("resolved", "hybrid"):
             for k, v in RESOLVED_BED.items():
                 if k not in given:
                     values[k] = v
@@ -527,16 +527,26 @@ class Case:
                 raise CaseError(
                     f"bed.roughness_height ({v['bed.roughness_height']:g} m) must not exceed bed.sphere_diameter ({v['bed.sphere_diameter']:g} m): the sphere tops sit at h_d"
                 )
-        if v["bed.model"] == "resolved":
+        if v["bed.model"] in ("resolved", "hybrid"):
+            model = v["bed.model"]
             if kind != "flume":
-                raise CaseError(f'bed.model ("resolved") needs domain.kind = "flume", not "{kind}"')
+                raise CaseError(f'bed.model ("{model}") needs domain.kind = "flume", not "{kind}"')
             if v["numerics.boundary"] != "dbc":
-                raise CaseError(f'numerics.boundary ("{v["numerics.boundary"]}") must be "dbc" with bed.model = "resolved": the modified DBC mirrors across flat wall lines only')
+                raise CaseError(f'numerics.boundary ("{v["numerics.boundary"]}") must be "dbc" with bed.model = "{model}": the modified DBC mirrors across flat wall lines only')
             n = round(v["domain.length"] / v["bed.sphere_diameter"])
             if n < 1 or abs(n * v["bed.sphere_diameter"] - v["domain.length"]) > 1e-6 * v["domain.length"]:
-                raise CaseError(f"domain.length ({v['domain.length']:g} m) must hold a whole number of spheres of bed.sphere_diameter ({v['bed.sphere_diameter']:g} m) with bed.model = \"resolved\": the bed repeats with the period")
+                raise CaseError(f"domain.length ({v['domain.length']:g} m) must hold a whole number of spheres of bed.sphere_diameter ({v['bed.sphere_diameter']:g} m) with bed.model = \"{model}\": the bed repeats with the period")
             if not 0 < v["bed.roughness_height"] <= v["bed.sphere_diameter"]:
-                raise CaseError(f"bed.roughness_height ({v['bed.roughness_height']:g} m) must be in (0, bed.sphere_diameter = {v['bed.sphere_diameter']:g} m] with bed.model = \"resolved\": the sphere tops above the flume bed")
+                raise CaseError(f"bed.roughness_height ({v['bed.roughness_height']:g} m) must be in (0, bed.sphere_diameter = {v['bed.sphere_diameter']:g} m] with bed.model = \"{model}\": the sphere tops above the flume bed")
+        if v["bed.model"] == "hybrid":
+            if not v["bed.drag"]:
+                raise CaseError('bed.drag (false) must be true with bed.model = "hybrid": the drag term is what acts in its porous layer')
+            top = v["bed.porous_fraction"] * v["bed.roughness_height"]
+            if top < dx:
+                raise CaseError(
+                    f"bed.porous_fraction ({v['bed.porous_fraction']:g}) puts the porous layer's top {1000 * top:.3g} mm above the flume bed, less than one particle spacing numerics.dx ({1000 * dx:g} mm): "
+                    f"the layer would hold no fluid; use at least {dx / v['bed.roughness_height']:.3g} or a smaller Δx"
+                )
         if v["initial.velocity"] == "column":
             if kind != "flume":
                 raise CaseError(f'initial.velocity ("column") needs domain.kind = "flume", not "{kind}"')

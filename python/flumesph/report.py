@@ -111,15 +111,19 @@ def fig08(run, plt, path):
 
 
 def _draw_bed(ax, case) -> None:
-    """The resolved bed's circles (bed.model = "resolved") on an x-y figure in mm."""
-    if case["bed.model"] != "resolved":
+    """The resolved bed's circles (bed.model = "resolved"), or the hybrid bed's caps over its
+    porous layer (shaded), on an x-y figure in mm."""
+    if case["bed.model"] not in ("resolved", "hybrid"):
         return
     L, D, hd = case["domain.length"], case["bed.sphere_diameter"], case["bed.roughness_height"]
     n = max(1, round(L / D))
     r = 0.5 * D if case["bed.section"] == "centreline" else math.sqrt(0.25 * D * D - (0.25 * D) ** 2)
     t = np.linspace(0.0, 2 * math.pi, 120)
+    floor = case["bed.porous_fraction"] * hd if case["bed.model"] == "hybrid" else -math.inf
+    if case["bed.model"] == "hybrid":
+        ax.axhspan(0.0, 1e3 * floor, color="0.85", lw=0, label="porous layer (drag)")
     for k in range(n):
-        ax.fill(1e3 * ((k + 0.5) * L / n + r * np.cos(t)), 1e3 * (hd - 0.5 * D + r * np.sin(t)), color="0.55", lw=0)
+        ax.fill(1e3 * ((k + 0.5) * L / n + r * np.cos(t)), 1e3 * np.maximum(hd - 0.5 * D + r * np.sin(t), floor), color="0.55", lw=0)
     ax.set_ylim(bottom=0.0)
 
 

@@ -255,7 +255,7 @@ def bed_model_row(run: str | Path) -> dict[str, Any]:
     case, s, prof = _read_run(run)
     row = _condition_row(run, case, s, prof)
     _, H, u_star = flow_scales(case, s)
-    row["bed"] = case["bed.model"] + (f" ({case['bed.section']})" if case["bed.model"] == "resolved" else "")
+    row["bed"] = case["bed.model"] + (f" ({case['bed.section']})" if case["bed.model"] in ("resolved", "hybrid") else "")
     row["u_star_ms"] = u_star
     row["stress_shares_pct"] = stress_shares(run, case, s)
     for kind, suffix in (("resolved", ""), ("modelled", "_modelled")):

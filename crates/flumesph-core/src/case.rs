@@ -135,6 +135,9 @@ pub enum BedModel {
     Drag,
     /// The spheres as wall particles on the section of the layer (geometry::SphereSection).
     Resolved,
+    /// The spheres' caps above `porous_fraction` h_d as wall particles, the drag term in the
+    /// fluid below them (the porous layer).
+    Hybrid,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -156,6 +159,13 @@ pub struct Bed {
     pub drag_coefficient: Real,
     pub unit_width: Real,
     pub drag_form: DragForm,
+    /// bed.model = "hybrid": the top of the porous layer as a share of h_d.
+    #[serde(default = "default_porous_fraction")]
+    pub porous_fraction: Real,
+}
+
+fn default_porous_fraction() -> Real {
+    0.5
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -169,12 +179,13 @@ impl Case {
     pub fn geometry(&self) -> GeometrySpec {
         let d = &self.domain;
         match d.kind {
-            DomainKind::Flume if self.bed.model == BedModel::Resolved => GeometrySpec::SphereBed {
+            DomainKind::Flume if self.bed.model != BedModel::Drag => GeometrySpec::SphereBed {
                 length: d.length,
                 depth: d.depth,
                 diameter: self.bed.sphere_diameter,
                 top: self.bed.roughness_height,
                 staggered: self.bed.section == BedSection::Staggered,
+                porous_top: self.porous_top().unwrap_or(0.0),
             },
             DomainKind::Flume => GeometrySpec::Flume { length: d.length, depth: d.depth },
             DomainKind::Channel => GeometrySpec::Channel { length: d.length, height: d.height },
@@ -183,8 +194,14 @@ impl Case {
         }
     }
 
-    /// The level the mixing length is measured from, m: a resolved bed's mean surface
-    /// (SphereSection::mean_surface over the laid-out length), the flume bed otherwise.
+    /// The top of a hybrid bed's porous layer, m above the flume bed (None for the others).
+    pub fn porous_top(&self) -> Option<Real> {
+        (self.bed.model == BedModel::Hybrid).then(|| self.bed.porous_fraction * self.bed.roughness_height)
+    }
+
+    /// The level the mixing length is measured from, m: a resolved (or hybrid) bed's mean
+    /// surface of its whole circles (SphereSection::mean_surface over the laid-out length),
+    /// the flume bed otherwise.
     pub fn zero_plane(&self) -> Real {
         match self.geometry() {
             GeometrySpec::SphereBed { length, diameter, top, staggered, .. } => {
@@ -238,8 +255,10 @@ impl Case {
                 depth_update_interval: t.depth_update_interval,
             },
             bed_drag: BedDragConfig {
-                // a resolved bed is its own resistance
-                enabled: b.drag && b.model == BedModel::Drag,
+                // a resolved bed is its own resistance; a hybrid one has the drag in its
+                // porous layer only
+                enabled: (b.drag && b.model == BedModel::Drag) || b.model == BedModel::Hybrid,
+                layer_top: self.porous_top(),
                 sphere_diameter: b.sphere_diameter,
                 roughness_height: b.roughness_height,
                 drag_coefficient: b.drag_coefficient,

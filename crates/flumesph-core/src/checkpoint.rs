@@ -120,7 +120,7 @@ fn digest(bytes: &[u8]) -> u64 {
 /// Formats 02-04: the configuration fields added after their checkpoints were first written,
 /// each with its neutral value, left out of the digested text at that value. Format 05 needs
 /// no such list.
-const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None"), ("origin", "0.0"), ("pair_loop", "None"), ("background_pressure", "0.0"), ("shifting_speed", "Flow"), ("pressure_gradient", "Symmetric"), ("periodic_height", "None")];
+const ADDED_FIELDS: &[(&str, &str)] = &[("wall_offset", "0.0"), ("shifting_continuity", "false"), ("row_spacing", "None"), ("origin", "0.0"), ("pair_loop", "None"), ("background_pressure", "0.0"), ("shifting_speed", "Flow"), ("pressure_gradient", "Symmetric"), ("periodic_height", "None"), ("layer_top", "None")];
 
 /// The digested text: the configuration's Debug text `without_run_settings` and
 /// the `ADDED_FIELDS` that hold their neutral value removed.

@@ -191,6 +191,10 @@ pub struct BedDragConfig {
     pub drag_coefficient: Real,
     /// b, the unit width of the 2D model, m.
     pub unit_width: Real,
+    /// The top of the layer the drag acts in, m (h_d where None; a hybrid bed's porous
+    /// layer top).
+    #[serde(default)]
+    pub layer_top: Option<Real>,
     /// Δx used in A_d = 2 l_r Δx; the paper's form uses the particle spacing.
     /// `resolution_independent` replaces the per-particle strip by the drag per unit
     /// bed area (see bed/drag.rs).
@@ -225,6 +229,7 @@ impl Default for BedDragConfig {
             roughness_height: 0.01,
             drag_coefficient: 0.8,
             unit_width: 1.0,
+            layer_top: None,
             resolution_independent: false,
         }
     }

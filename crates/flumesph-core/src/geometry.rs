@@ -36,8 +36,18 @@ pub enum GeometrySpec {
     /// sphere layer (circles of diameter `diameter` along the flume, their tops at `top`
     /// above the flume bed y = 0, the flume bed below), periodic in x, free surface at y =
     /// depth. `staggered`: the section D/4 off the spheres' centreline, whose circles are
-    /// √3/2 D across with the same centres, so lower tops and deeper gaps.
-    SphereBed { length: Real, depth: Real, diameter: Real, top: Real, staggered: bool },
+    /// √3/2 D across with the same centres, so lower tops and deeper gaps. `porous_top` > 0
+    /// (bed.model = "hybrid"): only the circles' caps above that height are solid; below it,
+    /// down to the flume bed, the section is fluid (the porous layer, where the drag acts).
+    SphereBed {
+        length: Real,
+        depth: Real,
+        diameter: Real,
+        top: Real,
+        staggered: bool,
+        #[serde(default)]
+        porous_top: Real,
+    },
     /// Periodic in x, walls at y = 0 and y = height.
     Channel { length: Real, height: Real },
     /// Periodic in x (period `length`) and y (period `height`), fluid everywhere, no walls.
@@ -153,13 +163,15 @@ pub struct Layout {
 
 /// The section of a row of spheres on the flume bed (GeometrySpec::SphereBed): circles of
 /// radius r centred at ((k + ½) L/n, y_c) for the n = L/D spheres of a period L, and the half
-/// plane y < 0 of the flume bed below.
+/// plane y < 0 of the flume bed below; with `porous_top` y_p > 0 only the circles' caps above
+/// y_p (the hybrid bed: fluid between y = 0 and the caps).
 #[derive(Debug, Clone, Copy)]
 pub struct SphereSection {
     pub period: Real,
     pub count: usize,
     pub radius: Real,
     pub centre_y: Real,
+    pub porous_top: Real,
 }
 
 impl SphereSection {
@@ -184,7 +196,19 @@ impl SphereSection {
         }
         let r_sphere = 0.5 * diameter;
         let offset = if staggered { 0.25 * diameter } else { 0.0 };
-        Ok(SphereSection { period, count, radius: (r_sphere * r_sphere - offset * offset).sqrt(), centre_y: top - r_sphere })
+        Ok(SphereSection { period, count, radius: (r_sphere * r_sphere - offset * offset).sqrt(), centre_y: top - r_sphere, porous_top: 0.0 })
+    }
+
+    /// The hybrid bed's section: only the caps above `porous_top` (in (0, the section's top))
+    /// solid, fluid below them down to the flume bed.
+    pub fn with_porous_top(self, porous_top: Real) -> Result<Self, CoreError> {
+        if !(porous_top > 0.0 && porous_top < self.top()) {
+            return Err(CoreError::config(
+                "bed.porous_fraction",
+                format!("gives a porous layer top of {porous_top} m, which must lie between the flume bed and the sphere tops ({} m) for bed.model = \"hybrid\"", self.top()),
+            ));
+        }
+        Ok(SphereSection { porous_top, ..self })
     }
 
     /// Height of the section's highest point above the flume bed, m.
@@ -210,7 +234,8 @@ impl SphereSection {
     }
 
     /// Signed distance from (x, y) to the solid (negative inside), m: the least of the
-    /// circles' and the flume bed's (exact outside; inside, the depth under the nearest).
+    /// circles' (or caps') and the flume bed's (exact outside but for the caps' corners, where
+    /// it is less; inside, the depth under the nearest surface).
     pub fn signed_distance(&self, x: Real, y: Real) -> Real {
         let pitch = self.period / self.count as Real;
         // the nearest centre in x, periodically
@@ -218,6 +243,10 @@ impl SphereSection {
         let mut dx = x - (k + 0.5) * pitch;
         dx -= self.period * (dx / self.period).round();
         let d_circle = (dx * dx + (y - self.centre_y) * (y - self.centre_y)).sqrt() - self.radius;
+        if self.porous_top > 0.0 {
+            // the cap: the circle and the half plane above y_p
+            return d_circle.max(self.porous_top - y).min(y);
+        }
         d_circle.min(y)
     }
 }
@@ -282,12 +311,15 @@ pub fn build(
                 wall_planes: Some(WallPlanes { y_lo: Some(0.0), ..Default::default() }),
             })
         }
-        GeometrySpec::SphereBed { length, depth, diameter, top, staggered } => {
+        GeometrySpec::SphereBed { length, depth, diameter, top, staggered, porous_top } => {
             let nx = cells("domain.length", *length, dx)?;
             let ny = cells("domain.depth", *depth, dx)?;
             let dy = *depth / ny as Real;
             let l = nx as Real * dx;
-            let bed = SphereSection::new(l, *diameter, *top, *staggered)?;
+            let mut bed = SphereSection::new(l, *diameter, *top, *staggered)?;
+            if *porous_top > 0.0 {
+                bed = bed.with_porous_top(*porous_top)?;
+            }
             // walls: the half-spacing checkerboard of the flat bed's staggered layers, the
             // points from the solid's surface (less the offset) to wall_layers Δx/2 into it
             let (deep, shallow) = (-(wall_layers as Real * 0.5 + wall_offset) * dx, -wall_offset * dx);
@@ -455,7 +487,7 @@ mod tests {
         let eos = Eos::new(EosKind::Tait, 1000.0, 15.0, 7.0);
         let (dx, d, top, depth) = (0.0015, 0.025, 0.01, 0.046);
         for staggered in [false, true] {
-            let spec = GeometrySpec::SphereBed { length: 0.2, depth, diameter: d, top, staggered };
+            let spec = GeometrySpec::SphereBed { length: 0.2, depth, diameter: d, top, staggered, porous_top: 0.0 };
             let l = build(&spec, dx, 6, 0.25, &eos, 9.81, &InitialVelocity::Rest).unwrap();
             let period = l.periodic_length.unwrap();
             let bed = SphereSection::new(period, d, top, staggered).unwrap();
@@ -500,6 +532,37 @@ mod tests {
         let c1 = SphereSection::new(0.1995, 0.025, 0.01, false).unwrap().mean_surface();
         assert!(c1 > 0.7 * 0.01 && c1 < 0.76 * 0.01, "{c1}");
         assert!(SphereSection::new(0.2, 0.025, 0.03, false).is_err(), "tops above the sphere diameter");
+    }
+
+    #[test]
+    fn the_hybrid_bed_keeps_the_caps_solid_and_the_layer_below_them_fluid() {
+        let eos = Eos::new(EosKind::Tait, 1000.0, 15.0, 7.0);
+        let (dx, d, top, depth, yp) = (0.0015, 0.025, 0.01, 0.046, 0.005);
+        let spec = GeometrySpec::SphereBed { length: 0.2, depth, diameter: d, top, staggered: false, porous_top: yp };
+        let l = build(&spec, dx, 4, 0.25, &eos, 9.81, &InitialVelocity::Rest).unwrap();
+        let bed = SphereSection::new(l.periodic_length.unwrap(), d, top, false).unwrap().with_porous_top(yp).unwrap();
+        let whole = SphereSection::new(l.periodic_length.unwrap(), d, top, false).unwrap();
+        let p = &l.particles;
+        let (mut under_caps, mut in_gaps) = (0, 0);
+        for i in 0..p.len() {
+            let (x, y) = (p.x[i], p.y[i]);
+            if p.kind[i] == ParticleKind::Wall {
+                // walls in the caps (above y_p) or in the flume bed (below y = 0), never in the layer
+                assert!(y > yp || y < 0.0, "wall at ({x}, {y}) inside the porous layer");
+                assert!(bed.signed_distance(x, y) <= -0.25 * dx + 1e-12);
+            } else {
+                assert!(bed.signed_distance(x, y) >= 0.5 * dx - 1e-12, "fluid at ({x}, {y}) inside a cap");
+                if y < yp {
+                    // fluid where the whole spheres would be solid: the layer under the caps
+                    if whole.signed_distance(x, y) < 0.0 { under_caps += 1 } else { in_gaps += 1 }
+                }
+            }
+        }
+        // the layer holds fluid under the caps as well as in the gaps between them
+        assert!(under_caps > 8 * 5 && in_gaps > 0, "{under_caps} under the caps, {in_gaps} in the gaps");
+        // the layer's top must lie between the flume bed and the tops
+        let s = SphereSection::new(0.2, d, top, false).unwrap();
+        assert!(s.with_porous_top(0.0).is_err() && s.with_porous_top(top).is_err() && s.with_porous_top(0.5 * top).is_ok());
     }
 
     #[test]

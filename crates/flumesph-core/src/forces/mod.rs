@@ -152,6 +152,8 @@ pub struct PairParams {
 pub struct DragParams {
     pub diameter: Real,
     pub roughness_height: Real,
+    /// The drag acts at y ≤ layer_top (h_d, or a hybrid bed's porous layer top), m.
+    pub layer_top: Real,
     pub cd: Real,
     pub length: Real,
     pub unit_width: Real,
@@ -169,6 +171,7 @@ impl PairParams {
         let drag = config.bed_drag.enabled.then(|| DragParams {
             diameter: config.bed_drag.sphere_diameter,
             roughness_height: config.bed_drag.roughness_height,
+            layer_top: config.bed_drag.layer_top.unwrap_or(config.bed_drag.roughness_height),
             cd: config.bed_drag.drag_coefficient,
             length: if config.bed_drag.resolution_independent {
                 bed::drag::REFERENCE_DX

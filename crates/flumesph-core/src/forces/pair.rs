@@ -179,7 +179,9 @@ impl<F: Lane, const L: usize> Acc<F, L> {
             out.ay += s.acceleration(ya, rho_a);
         }
         if let Some(d) = p.drag {
-            out.ax += bed::drag::acceleration(ya, ua, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
+            if ya <= d.layer_top {
+                out.ax += bed::drag::acceleration(ya, ua, d.diameter, d.roughness_height, d.cd, d.length, d.unit_width);
+            }
         }
         if p.corrected_pressure {
             // the free-surface band keeps the symmetric form (corrected_gradient.rs)

@@ -9,4 +9,5 @@ mod diffusion;
 mod mdbc;
 mod neighbour_lists;
 mod numerics;
+mod hybrid_bed;
 mod pressure_split;

@@ -1,0 +1,59 @@
+"""bed.model = "hybrid" (geometry.rs SphereSection::with_porous_top, physics.md "The hybrid
+bed"): the resolved bed's caps over a porous layer in which the drag acts. The case's rules,
+the layout, and still water over it (the drag's own placement is tested in the core,
+tests/integration/hybrid_bed.rs)."""
+import numpy as np
+import pytest
+
+from flumesph import Case, CaseError, Simulation
+
+
+def hybrid(**over):
+    return Case.preset("condition-1").with_overrides({
+        "bed.model": "hybrid", "numerics.dx": 0.002, "domain.length": 0.1, "domain.slope": 0.0,
+        "initial.velocity": "rest", "time.t_end": 0.5, **over})
+
+
+def test_the_hybrid_bed_has_the_drag_in_its_layer_and_the_resolved_beds_walls():
+    c = hybrid()
+    assert (c["numerics.boundary"], c["numerics.density_diffusion"]) == ("dbc", "fourtakas")
+    drag = c.solver_config()["bed_drag"]
+    assert drag["enabled"] is True and drag["layer_top"] == pytest.approx(0.5 * c["bed.roughness_height"])
+    assert c.sphere_bed and c.roughness_top == c["bed.roughness_height"]
+    with pytest.raises(CaseError, match=r'bed.drag \(false\) must be true with bed.model = "hybrid"'):
+        hybrid(**{"bed.drag": False})
+    with pytest.raises(CaseError, match=r"bed.porous_fraction \(0.1\) puts the porous layer's top 1 mm above the flume bed, less than one particle spacing"):
+        hybrid(**{"bed.porous_fraction": 0.1})
+    with pytest.raises(CaseError, match=r"bed.porous_fraction \(1.0\) is out of range: must be a number in \(0, 1\)"):
+        hybrid(**{"bed.porous_fraction": 1.0})
+    with pytest.raises(CaseError, match=r'numerics.boundary \("mdbc"\) must be "dbc" with bed.model = "hybrid"'):
+        hybrid(**{"numerics.boundary": "mdbc"})
+
+
+def test_still_water_fills_the_layer_under_the_caps_and_stays_hydrostatic():
+    case = hybrid()
+    yp = 0.5 * case["bed.roughness_height"]
+    sim = Simulation(case)
+    n0 = sim.n_fluid
+    p = sim.particles()
+    wall = p["is_wall"].astype(bool)
+    # walls in the caps and the flume bed only; fluid in the layer, under the caps too
+    # (where a whole circle would be solid: within D/2 of a centre)
+    assert not np.any(wall & (p["y"] > 0) & (p["y"] < yp))
+    D, L = case["bed.sphere_diameter"], sim.particles()["x"].max()
+    centres = (np.arange(round(case["domain.length"] / D)) + 0.5) * D
+    layer = ~wall & (p["y"] < yp)
+    near_centre = np.min(np.abs(p["x"][layer][:, None] - centres[None, :]), axis=1) < 0.25 * D
+    assert layer.sum() > 0 and near_centre.sum() > 0, (layer.sum(), near_centre.sum(), L)
+    sim.advance_to(0.5)
+    p = sim.particles()
+    f = ~p["is_wall"].astype(bool)
+    assert sim.n_fluid == n0
+    H, y, pr = case["domain.depth"], p["y"][f], p["p"][f]
+    away = (y > 0.01 + 3 * case.h) & (y < H - 2 * case.h)
+    d = (pr[away] - 1000.0 * 9.81 * (H - y[away])) / (1000.0 * 9.81 * H)
+    # the same bound as over the resolved bed (tests/unit/test_resolved_bed.py)
+    assert abs(d.mean()) < 0.02 and d.std() < 0.02, (d.mean(), d.std())
+    assert np.hypot(p["u"][f], p["v"][f]).max() < 0.05
+    # the layer's water stays in the layer: still water has nowhere to go
+    assert np.sum(f & (p["y"] < yp)) == pytest.approx(layer.sum(), rel=0.1)
