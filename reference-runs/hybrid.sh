@@ -7,6 +7,8 @@
 #                statistics over 10-20 s (as resolved-3mm/condition-1-smag over its first 20 s)
 #   c1-3mm-ml    the mixing length from the column start, 20 s, statistics over 10-20 s (as
 #                resolved-3mm/condition-1-ml)
+#   c1-1.5mm-smag  c1-3mm-smag at 1.5 mm (three particle rows in the layer, one at 3 mm), to
+#                12 s, statistics over 6-12 s
 #   reference-runs/hybrid.sh start | queue NAME … | stop | keep | status
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -23,6 +25,7 @@ one() {
   case $name in
     c1-3mm-smag) sets+=(--set turbulence.model=smagorinsky --set initial.velocity=0.2975) ;;
     c1-3mm-ml) ;;
+    c1-1.5mm-smag) sets+=(--set turbulence.model=smagorinsky --set initial.velocity=0.2975 --set numerics.dx=0.0015 --set time.t_end=12 --set statistics.start=6) ;;
   esac
   run_or_resume "$name" condition-1 "${sets[@]}"
 }
