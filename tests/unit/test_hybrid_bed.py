@@ -10,7 +10,7 @@ from flumesph import Case, CaseError, Simulation
 
 def hybrid(**over):
     return Case.preset("condition-1").with_overrides({
-        "bed.model": "hybrid", "numerics.dx": 0.002, "domain.length": 0.1, "domain.slope": 0.0,
+        "bed.model": "hybrid", "numerics.dx": 0.003, "domain.length": 0.1, "domain.slope": 0.0,
         "initial.velocity": "rest", "time.t_end": 0.5, **over})
 
 
@@ -22,8 +22,8 @@ def test_the_hybrid_bed_has_the_drag_in_its_layer_and_the_resolved_beds_walls():
     assert c.sphere_bed and c.roughness_top == c["bed.roughness_height"]
     with pytest.raises(CaseError, match=r'bed.drag \(false\) must be true with bed.model = "hybrid"'):
         hybrid(**{"bed.drag": False})
-    with pytest.raises(CaseError, match=r"bed.porous_fraction \(0.1\) puts the porous layer's top 1 mm above the flume bed, less than one particle spacing"):
-        hybrid(**{"bed.porous_fraction": 0.1})
+    with pytest.raises(CaseError, match=r"bed.porous_fraction \(0.2\) puts the porous layer.s top 2 mm above the flume bed, less than one particle spacing"):
+        hybrid(**{"bed.porous_fraction": 0.2})
     with pytest.raises(CaseError, match=r"bed.porous_fraction \(1.0\) is out of range: must be a number in \(0, 1\)"):
         hybrid(**{"bed.porous_fraction": 1.0})
     with pytest.raises(CaseError, match=r'numerics.boundary \("mdbc"\) must be "dbc" with bed.model = "hybrid"'):
