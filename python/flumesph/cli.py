@@ -205,6 +205,9 @@ def _cmd_column(args: argparse.Namespace) -> int:
         print(f"warning: {warning}", file=sys.stderr)
     if args.points < 2:
         raise CaseError(f"--points ({args.points}) must be at least 2")
+    if case["bed.model"] != "drag":
+        # the column has no sphere section to resolve: its bed is the drag term over the layer
+        print(f'note: bed.model = "{case["bed.model"]}": the column model has the drag model\'s bed (the drag term over the whole roughness layer), not the resolved spheres', file=sys.stderr)
     try:
         sol = solve_case(case)
     except ValueError as e:

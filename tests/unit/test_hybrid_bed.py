@@ -57,3 +57,16 @@ def test_still_water_fills_the_layer_under_the_caps_and_stays_hydrostatic():
     assert np.hypot(p["u"][f], p["v"][f]).max() < 0.05
     # the layer's water stays in the layer: still water has nowhere to go
     assert np.sum(f & (p["y"] < yp)) == pytest.approx(layer.sum(), rel=0.1)
+
+
+def test_the_column_of_a_resolved_or_hybrid_bed_says_it_is_the_drag_models():
+    import json
+
+    from flumesph_cli import run_cli
+
+    drag = json.loads(run_cli("column", "condition-1").stdout)
+    for model in ("hybrid", "resolved"):
+        r = run_cli("column", "condition-1", "--set", f"bed.model={model}")
+        assert r.returncode == 0, r.stderr
+        assert f'note: bed.model = "{model}": the column model has the drag model\'s bed' in r.stderr
+        assert json.loads(r.stdout)["depth_averaged_velocity_ms"] == drag["depth_averaged_velocity_ms"]
