@@ -78,7 +78,7 @@ def test_the_sphysics_scheme_resolves_to_the_presets_before_the_scheme_existed()
         assert new["numerics"].pop("pair_loop") == "auto"
         # fields added since hold their defaults, which change nothing of the run
         assert new["statistics"].pop("drift_tolerance") == 0.005
-        assert (new["bed"].pop("model"), new["bed"].pop("section")) == ("drag", "centreline")
+        assert (new["bed"].pop("model"), new["bed"].pop("section"), new["bed"].pop("porous_fraction")) == ("drag", "centreline", 0.5)
         assert (new["fluid"].pop("background_pressure"), new["numerics"].pop("shifting_speed"), new["numerics"].pop("pressure_gradient"), new["numerics"].pop("split_margin")) == (0.0, "flow", "symmetric", 0.0225)
         assert (new["initial"].pop("speed"), new["initial"].pop("wave_amplitude")) == (1.0, 0.004)
         assert (new["time"].pop("stop"), new["statistics"].pop("tolerance"), new["statistics"].pop("min_window")) == ("t_end", 0.005, "auto")
