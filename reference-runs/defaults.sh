@@ -26,10 +26,7 @@ source reference-runs/numerics.sh
 # The queues run a frozen copy of the package (python/flumesph with its built extension,
 # copied at `start`), so edits made while they run cannot reach a run half-way (a module
 # imported late, at the first checkpoint, would otherwise be the edited one).
-FROZEN=runs/defaults/frozen
-FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
-RUNS=runs/defaults
-KEEP=reference-runs/defaults
+queue_dirs defaults
 QUEUE_A=(1 2 5 8 1-60s 1-resolved-smag 2-resolved-smag 8-resolved-smag 1-resolved)
 QUEUE_B=(3 6 4 7 8-60s 5-resolved-smag 1-resolved-smag-1mm 1-resolved-smag-45s 2-resolved-smag-45s)
 

@@ -14,10 +14,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 source reference-runs/numerics.sh
-RUNS=runs/drag-bed-corrected
-KEEP=reference-runs/drag-bed-corrected
-FROZEN=$RUNS/frozen
-FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
+queue_dirs drag-bed-corrected
 CORRECTED=(--set numerics.pressure_gradient=corrected --set numerics.shifting=3.0 --set numerics.shifting_speed=sound)
 QUEUE_A=(deep-1.5mm)
 QUEUE_B=(deep-3mm deep-3mm-validated deep-3mm-a0.3 condition-1)

@@ -13,10 +13,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 source reference-runs/numerics.sh
-RUNS=runs/hybrid
-KEEP=reference-runs/hybrid
-FROZEN=${FROZEN:-$RUNS/frozen}
-FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
+queue_dirs hybrid
 QUEUE_A=(c1-3mm-smag)
 QUEUE_B=(c1-3mm-ml)
 

@@ -1,8 +1,20 @@
 # What the reference-run scripts share (sourced by ref15.sh, fast15.sh, defaults.sh,
-# own-flumes.sh, drag-bed-corrected.sh and split.sh; the last three take their queue commands from here).
+# own-flumes.sh, drag-bed-corrected.sh, split.sh and hybrid.sh; the last four take their queue
+# commands from here, and those and defaults.sh their folders, queue_dirs).
 # Their numerics: Wendland C2, shifting 2.0, walls Δx/4 below the line, no density filter.
 NUMERICS=(--set 'numerics.kernel="wendland-c2"' --set numerics.shifting=2.0
           --set numerics.wall_offset=0.25 --set 'numerics.density_filter="none"')
+
+# queue_dirs NAME: the folders and command a queue script's runs use: RUNS=runs/NAME (the runs
+# and logs), KEEP=reference-runs/NAME (what `keep` copies), FROZEN the frozen package
+# (runs/NAME/frozen unless FROZEN is set; start_queues copies python/ there) and FLUMESPH, the
+# flumesph command that runs it
+queue_dirs() {
+  RUNS=runs/$1
+  KEEP=reference-runs/$1
+  FROZEN=${FROZEN:-$RUNS/frozen}
+  FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
+}
 
 # finished DIR: whether the run in DIR has completed (its summary.json says so)
 finished() { grep -q '"status": "completed"' "$1/summary.json" 2>/dev/null; }

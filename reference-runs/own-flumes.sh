@@ -10,10 +10,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 source reference-runs/numerics.sh
-RUNS=runs/own-flumes
-KEEP=reference-runs/own-flumes
-FROZEN=$RUNS/frozen
-FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
+queue_dirs own-flumes
 QUEUE_A=(spheres-25mm-deep)
 QUEUE_B=(my-flume cobbles-40mm gravel-12mm)
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The drag bed with the split pressure term (numerics.pressure_gradient = "split",
 # pressure/hydrostatic_split.rs; numerics.split_margin is a depth in m, here named in
-# smoothing lengths h = 1.5 Δx: 2 h where not named, 2.25 mm at Δx = 1.5 mm, 9 mm at 3) against the validated numerics, for docs/research.md
-# "Lattice friction over the drag bed":
+# smoothing lengths h = 1.5 Δx: 2 h where not named, 4.5 mm at Δx = 1.5 mm, 9 mm at 3) against
+# the validated numerics, for docs/research.md "Lattice friction over the drag bed":
 #   deep-1.5mm   reference-runs/own-flumes/spheres-25mm-deep.toml at 1.5 mm, to 2.5 T (40 s)
 #   deep-3mm     the same flume at 3 mm
 #   condition-1  condition 1 at 1.5 mm, stopped when converged, window from "steady"
@@ -36,12 +36,10 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 source reference-runs/numerics.sh
-RUNS=runs/split
-KEEP=reference-runs/split
-FROZEN=${FROZEN:-$RUNS/frozen}
-FLUMESPH="env PYTHONPATH=$FROZEN .venv/bin/python -m flumesph"
+queue_dirs split
 SPLIT=(--set numerics.pressure_gradient=split)
 SHIFTRHO=(--set numerics.shifting_continuity=true --set numerics.split_margin=0.0225)
+SHIFTRHO_M5=(--set numerics.shifting_continuity=true --set numerics.split_margin=0.01125)  # 5 h at 1.5 mm
 CONVERGED=(--set time.stop=converged --set statistics.start=steady)
 QUEUE_A=(deep-1.5mm)
 QUEUE_B=(deep-3mm condition-1 condition-8)
@@ -54,12 +52,12 @@ one() {
     deep-3mm) sets+=("${h3[@]}" --set numerics.dx=0.003) ;;
     condition-1|condition-8) spec=$name; sets+=("${h15[@]}" "${CONVERGED[@]}") ;;
     deep-3mm-shiftrho-m5) sets+=("${SHIFTRHO[@]}" --set numerics.dx=0.003) ;;
-    deep-1.5mm-shiftrho-m5) sets+=(--set numerics.shifting_continuity=true --set numerics.split_margin=0.01125 --set numerics.dx=0.0015) ;;
+    deep-1.5mm-shiftrho-m5) sets+=("${SHIFTRHO_M5[@]}" --set numerics.dx=0.0015) ;;
     deep-1.5mm-shiftrho-m10) sets+=("${SHIFTRHO[@]}" --set numerics.dx=0.0015) ;;
     deep-1.5mm-shiftrho-fourtakas) sets+=("${SHIFTRHO[@]}" --set numerics.density_diffusion=fourtakas --set numerics.dx=0.0015) ;;
     condition-1-shiftrho-m10-6.5s) spec=condition-1; sets+=("${SHIFTRHO[@]}" --set time.t_end=6.5 --set statistics.start=1.9) ;;
     condition-1-shiftrho-m10|condition-8-shiftrho-m10) spec=${name%-shiftrho-m10}; sets+=("${SHIFTRHO[@]}" "${CONVERGED[@]}") ;;
-    condition-1-shiftrho-m5) spec=condition-1; sets+=(--set numerics.shifting_continuity=true --set numerics.split_margin=0.01125 "${CONVERGED[@]}") ;;
+    condition-1-shiftrho-m5) spec=condition-1; sets+=("${SHIFTRHO_M5[@]}" "${CONVERGED[@]}") ;;
     c1-3mm-*) spec=condition-1; sets=(--set numerics.threads=1 --set numerics.dx=0.003 --set time.t_end=10 --set statistics.start=3)
       case $name in
         c1-3mm-validated) ;;
