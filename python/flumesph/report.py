@@ -119,8 +119,9 @@ def _draw_bed(ax, case) -> None:
     n = max(1, round(L / D))
     r = 0.5 * D if case["bed.section"] == "centreline" else math.sqrt(0.25 * D * D - (0.25 * D) ** 2)
     t = np.linspace(0.0, 2 * math.pi, 120)
-    floor = case["bed.porous_fraction"] * hd if case["bed.model"] == "hybrid" else -math.inf
+    floor = -math.inf  # the circles whole; a hybrid bed's caps stop at its porous layer
     if case["bed.model"] == "hybrid":
+        floor = case["bed.porous_fraction"] * hd
         ax.axhspan(0.0, 1e3 * floor, color="0.85", lw=0, label="porous layer (drag)")
     for k in range(n):
         ax.fill(1e3 * ((k + 0.5) * L / n + r * np.cos(t)), 1e3 * np.maximum(hd - 0.5 * D + r * np.sin(t), floor), color="0.55", lw=0)

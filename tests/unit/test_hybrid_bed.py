@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from flumesph import Case, CaseError, Simulation
+from still_water import advance_and_check_hydrostatic
 
 
 def hybrid(**over):
@@ -34,27 +35,19 @@ def test_still_water_fills_the_layer_under_the_caps_and_stays_hydrostatic():
     case = hybrid()
     yp = 0.5 * case["bed.roughness_height"]
     sim = Simulation(case)
-    n0 = sim.n_fluid
     p = sim.particles()
     wall = p["is_wall"].astype(bool)
     # walls in the caps and the flume bed only; fluid in the layer, under the caps too
     # (where a whole circle would be solid: within D/2 of a centre)
     assert not np.any(wall & (p["y"] > 0) & (p["y"] < yp))
-    D, L = case["bed.sphere_diameter"], sim.particles()["x"].max()
+    D = case["bed.sphere_diameter"]
     centres = (np.arange(round(case["domain.length"] / D)) + 0.5) * D
     layer = ~wall & (p["y"] < yp)
     near_centre = np.min(np.abs(p["x"][layer][:, None] - centres[None, :]), axis=1) < 0.25 * D
-    assert layer.sum() > 0 and near_centre.sum() > 0, (layer.sum(), near_centre.sum(), L)
-    sim.advance_to(0.5)
-    p = sim.particles()
+    assert layer.sum() > 0 and near_centre.sum() > 0, (layer.sum(), near_centre.sum())
+    # the same bounds as over the resolved bed (tests/unit/test_resolved_bed.py)
+    p = advance_and_check_hydrostatic(case, sim)
     f = ~p["is_wall"].astype(bool)
-    assert sim.n_fluid == n0
-    H, y, pr = case["domain.depth"], p["y"][f], p["p"][f]
-    away = (y > 0.01 + 3 * case.h) & (y < H - 2 * case.h)
-    d = (pr[away] - 1000.0 * 9.81 * (H - y[away])) / (1000.0 * 9.81 * H)
-    # the same bound as over the resolved bed (tests/unit/test_resolved_bed.py)
-    assert abs(d.mean()) < 0.02 and d.std() < 0.02, (d.mean(), d.std())
-    assert np.hypot(p["u"][f], p["v"][f]).max() < 0.05
     # the layer's water stays in the layer: still water has nowhere to go
     assert np.sum(f & (p["y"] < yp)) == pytest.approx(layer.sum(), rel=0.1)
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from flumesph import Case, CaseError, Simulation
+from still_water import advance_and_check_hydrostatic
 
 
 def still(section, **over):
@@ -30,22 +31,13 @@ def test_the_resolved_bed_takes_dbc_and_density_diffusion_unless_told_otherwise(
 def test_still_water_over_the_spheres_stays_hydrostatic(section):
     case = still(section)
     sim = Simulation(case)
-    n0 = sim.n_fluid
     p = sim.particles()
     wall = p["is_wall"].astype(bool)
     # the spheres are there: wall particles up to just below the tops, none of the fluid in them
     top = 0.01 if section == "centreline" else 0.01 - 0.0125 * (1 - np.sqrt(0.75))
     assert top - 0.003 < p["y"][wall].max() < top
-    sim.advance_to(0.5)
-    p = sim.particles()
-    f = ~p["is_wall"].astype(bool)
-    assert sim.n_fluid == n0
-    H, y, pr = case["domain.depth"], p["y"][f], p["p"][f]
-    away = (y > 0.01 + 3 * case.h) & (y < H - 2 * case.h)
-    d = (pr[away] - 1000.0 * 9.81 * (H - y[away])) / (1000.0 * 9.81 * H)
     # measured at 0.5 s: bias +0.6 %, scatter 0.6 % of ρ₀gH (flat DBC bed: −0.2 %, 1.3 %)
-    assert abs(d.mean()) < 0.02 and d.std() < 0.02, (d.mean(), d.std())
-    assert np.hypot(p["u"][f], p["v"][f]).max() < 0.05
+    advance_and_check_hydrostatic(case, sim)
 
 
 def test_a_resolved_bed_run_writes_its_report_with_the_spheres_drawn(tmp_path):

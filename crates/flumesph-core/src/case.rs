@@ -185,7 +185,7 @@ impl Case {
                 diameter: self.bed.sphere_diameter,
                 top: self.bed.roughness_height,
                 staggered: self.bed.section == BedSection::Staggered,
-                porous_top: self.porous_top().unwrap_or(0.0),
+                porous_top: self.porous_top(),
             },
             DomainKind::Flume => GeometrySpec::Flume { length: d.length, depth: d.depth },
             DomainKind::Channel => GeometrySpec::Channel { length: d.length, height: d.height },

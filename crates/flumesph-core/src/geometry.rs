@@ -36,7 +36,7 @@ pub enum GeometrySpec {
     /// sphere layer (circles of diameter `diameter` along the flume, their tops at `top`
     /// above the flume bed y = 0, the flume bed below), periodic in x, free surface at y =
     /// depth. `staggered`: the section D/4 off the spheres' centreline, whose circles are
-    /// √3/2 D across with the same centres, so lower tops and deeper gaps. `porous_top` > 0
+    /// √3/2 D across with the same centres, so lower tops and deeper gaps. `porous_top`
     /// (bed.model = "hybrid"): only the circles' caps above that height are solid; below it,
     /// down to the flume bed, the section is fluid (the porous layer, where the drag acts).
     SphereBed {
@@ -46,7 +46,7 @@ pub enum GeometrySpec {
         top: Real,
         staggered: bool,
         #[serde(default)]
-        porous_top: Real,
+        porous_top: Option<Real>,
     },
     /// Periodic in x, walls at y = 0 and y = height.
     Channel { length: Real, height: Real },
@@ -163,15 +163,15 @@ pub struct Layout {
 
 /// The section of a row of spheres on the flume bed (GeometrySpec::SphereBed): circles of
 /// radius r centred at ((k + ½) L/n, y_c) for the n = L/D spheres of a period L, and the half
-/// plane y < 0 of the flume bed below; with `porous_top` y_p > 0 only the circles' caps above
-/// y_p (the hybrid bed: fluid between y = 0 and the caps).
+/// plane y < 0 of the flume bed below; with `porous_top` y_p only the circles' caps above y_p
+/// (the hybrid bed: fluid between y = 0 and the caps).
 #[derive(Debug, Clone, Copy)]
 pub struct SphereSection {
     pub period: Real,
     pub count: usize,
     pub radius: Real,
     pub centre_y: Real,
-    pub porous_top: Real,
+    pub porous_top: Option<Real>,
 }
 
 impl SphereSection {
@@ -196,7 +196,7 @@ impl SphereSection {
         }
         let r_sphere = 0.5 * diameter;
         let offset = if staggered { 0.25 * diameter } else { 0.0 };
-        Ok(SphereSection { period, count, radius: (r_sphere * r_sphere - offset * offset).sqrt(), centre_y: top - r_sphere, porous_top: 0.0 })
+        Ok(SphereSection { period, count, radius: (r_sphere * r_sphere - offset * offset).sqrt(), centre_y: top - r_sphere, porous_top: None })
     }
 
     /// The hybrid bed's section: only the caps above `porous_top` (in (0, the section's top))
@@ -208,7 +208,7 @@ impl SphereSection {
                 format!("gives a porous layer top of {porous_top} m, which must lie between the flume bed and the sphere tops ({} m) for bed.model = \"hybrid\"", self.top()),
             ));
         }
-        Ok(SphereSection { porous_top, ..self })
+        Ok(SphereSection { porous_top: Some(porous_top), ..self })
     }
 
     /// Height of the section's highest point above the flume bed, m.
@@ -243,11 +243,11 @@ impl SphereSection {
         let mut dx = x - (k + 0.5) * pitch;
         dx -= self.period * (dx / self.period).round();
         let d_circle = (dx * dx + (y - self.centre_y) * (y - self.centre_y)).sqrt() - self.radius;
-        if self.porous_top > 0.0 {
+        match self.porous_top {
             // the cap: the circle and the half plane above y_p
-            return d_circle.max(self.porous_top - y).min(y);
+            Some(yp) => d_circle.max(yp - y).min(y),
+            None => d_circle.min(y),
         }
-        d_circle.min(y)
     }
 }
 
@@ -317,8 +317,8 @@ pub fn build(
             let dy = *depth / ny as Real;
             let l = nx as Real * dx;
             let mut bed = SphereSection::new(l, *diameter, *top, *staggered)?;
-            if *porous_top > 0.0 {
-                bed = bed.with_porous_top(*porous_top)?;
+            if let Some(yp) = *porous_top {
+                bed = bed.with_porous_top(yp)?;
             }
             // walls: the half-spacing checkerboard of the flat bed's staggered layers, the
             // points from the solid's surface (less the offset) to wall_layers Δx/2 into it
@@ -487,7 +487,7 @@ mod tests {
         let eos = Eos::new(EosKind::Tait, 1000.0, 15.0, 7.0);
         let (dx, d, top, depth) = (0.0015, 0.025, 0.01, 0.046);
         for staggered in [false, true] {
-            let spec = GeometrySpec::SphereBed { length: 0.2, depth, diameter: d, top, staggered, porous_top: 0.0 };
+            let spec = GeometrySpec::SphereBed { length: 0.2, depth, diameter: d, top, staggered, porous_top: None };
             let l = build(&spec, dx, 6, 0.25, &eos, 9.81, &InitialVelocity::Rest).unwrap();
             let period = l.periodic_length.unwrap();
             let bed = SphereSection::new(period, d, top, staggered).unwrap();
@@ -538,7 +538,7 @@ mod tests {
     fn the_hybrid_bed_keeps_the_caps_solid_and_the_layer_below_them_fluid() {
         let eos = Eos::new(EosKind::Tait, 1000.0, 15.0, 7.0);
         let (dx, d, top, depth, yp) = (0.0015, 0.025, 0.01, 0.046, 0.005);
-        let spec = GeometrySpec::SphereBed { length: 0.2, depth, diameter: d, top, staggered: false, porous_top: yp };
+        let spec = GeometrySpec::SphereBed { length: 0.2, depth, diameter: d, top, staggered: false, porous_top: Some(yp) };
         let l = build(&spec, dx, 4, 0.25, &eos, 9.81, &InitialVelocity::Rest).unwrap();
         let bed = SphereSection::new(l.periodic_length.unwrap(), d, top, false).unwrap().with_porous_top(yp).unwrap();
         let whole = SphereSection::new(l.periodic_length.unwrap(), d, top, false).unwrap();
